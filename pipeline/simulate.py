@@ -24,13 +24,40 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 from pipeline.controller import (Controller, ControllerSettings, HeelStrikeSchedule, check_genome, load_genome,
                                  swapped_levels)
-from pipeline.model import BodyModel, ModelSettings
+from pipeline.model import BodyModel, ModelSettings, point_positions
 from pipeline.morphology import Morphology, load_morphology
 
 STOP_REASONS = ("energy_limit", "fall", "time_limit", "diverged")
+
+# bits of `watch_points`' answer
+FALLEN, RIGHT_FOOT_DOWN, LEFT_FOOT_DOWN = 1, 2, 4
+
+
+@njit(cache=True)
+def watch_points(q, ints, floats, segments, points, n_knees, n_right, hip_min_y, head_min_y, out):
+    """The per-step look at the body, compiled (one call instead of several numpy ones).
+
+    ``points`` (on ``segments``): the knees, the top of the HAT, the right foot's contact
+    points, then the left's. Returns bit flags: `FALLEN` (hip below ``hip_min_y`` m, a knee
+    on the floor, or the top of the HAT below ``head_min_y`` m), `RIGHT_FOOT_DOWN`,
+    `LEFT_FOOT_DOWN` (a contact point of that foot below the floor)."""
+    point_positions(q, ints, floats, segments, points, out)
+    flags = 0
+    fallen = q[1] < hip_min_y or out[n_knees, 1] < head_min_y
+    for i in range(n_knees):
+        if out[i, 1] <= 0.0:
+            fallen = True
+    if fallen:
+        flags |= 1
+    start = n_knees + 1
+    for i in range(start, out.shape[0]):
+        if out[i, 1] < 0.0:
+            flags |= 2 if i < start + n_right else 4
+    return flags
 
 
 @dataclass(frozen=True)
@@ -104,13 +131,18 @@ class Simulator:
         # points watched by the fall test: knees (shank origins) and the top of the HAT
         self._knee_points = [(seg[j.child], (0.0, 0.0)) for j in morphology.joints if j.kind == "knee"]
         self._head = (seg[hat.name], (0.0, hat.length_m))  # model frame: straight up from the hip
-        self._watch_segments = np.array([p[0] for p in self._knee_points] + [self._head[0]], dtype=np.int64)
-        self._watch_points = np.array([p[1] for p in self._knee_points] + [self._head[1]], dtype=float)
-        # contact points of each foot, for foot-contact feedback
-        self._foot_segments = {side: np.array([seg[c.segment] for c in morphology.contacts if c.side == side],
-                                              dtype=np.int64) for side in ("right", "left")}
-        self._foot_points = {side: np.array([(c.position_m[1], -c.position_m[0]) for c in morphology.contacts
-                                             if c.side == side], dtype=float) for side in ("right", "left")}
+        # watched each step: knees, top of the HAT, then each foot's contact points (feedback)
+        feet = {side: [c for c in morphology.contacts if c.side == side] for side in ("right", "left")}
+        self._watch_segments = np.array([p[0] for p in self._knee_points] + [self._head[0]]
+                                        + [seg[c.segment] for side in ("right", "left") for c in feet[side]],
+                                        dtype=np.int64)
+        self._watch_points = np.array([p[1] for p in self._knee_points] + [self._head[1]]
+                                      + [(c.position_m[1], -c.position_m[0]) for side in ("right", "left")
+                                         for c in feet[side]], dtype=float)
+        self._watch_args = (self.model.ints, self.model.floats, self._watch_segments, self._watch_points,
+                            len(self._knee_points), len(feet["right"]),
+                            settings.fall_hip_fraction * self.standing_hip_height_m, self.standing_hip_height_m,
+                            np.zeros((len(self._watch_segments), 2)))
         self._sim = self._solver_settings()
         self._recording = None
         self.mbs = self.model.mbs
@@ -155,11 +187,11 @@ class Simulator:
         if not (math.isfinite(x) and math.isfinite(energy) and abs(q[1]) < 1e3 and abs(q[2]) < 1e3):
             st["stop_reason"] = "diverged"
             return False
+        flags = watch_points(q, *self._watch_args)
         schedule = st["schedule"]
         if schedule is not None:
             # foot-contact feedback: decide the state here, hold its levels over the step
-            side = schedule.swing_side()
-            down = bool((self.model.positions(q, self._foot_segments[side], self._foot_points[side])[:, 1] < 0.0).any())
+            down = bool(flags & (RIGHT_FOOT_DOWN if schedule.swing_side() == "right" else LEFT_FOOT_DOWN))
             state, swapped = schedule.update(t, down)
             controller = self.model.controller
             controller[0] = 1e30  # state 1 forever: the force function reads row 0
@@ -178,7 +210,7 @@ class Simulator:
                 st["stop_reason"] = "energy_limit"
                 return False
         st["prev"] = (energy, x, t)
-        if self._fallen(q):
+        if flags & FALLEN:
             st["stop_reason"] = "fall"
             st["fall_x"] = x
             st["fall_t"] = t
@@ -190,12 +222,8 @@ class Simulator:
         return True
 
     def _fallen(self, q) -> bool:
-        if q[1] < self.settings.fall_hip_fraction * self.standing_hip_height_m:
-            return True
-        pts = self.model.positions(q, self._watch_segments, self._watch_points)
-        if (pts[:-1, 1] <= 0.0).any():
-            return True
-        return bool(pts[-1, 1] < self.standing_hip_height_m)
+        """The fall rule of the module docstring at coordinates ``q``."""
+        return bool(watch_points(np.asarray(q, dtype=float), *self._watch_args) & FALLEN)
 
     # --- public
 
