@@ -8,7 +8,8 @@ for every genome it is sent; ``fn`` returns the fitness in metres, or an object 
 ``distance_m`` attribute.
 
 Workers are started with the ``spawn`` context (Exudyn and numba do not mix well with fork).
-Genomes go out in order-preserving chunks (`Pool.imap`) and in batches of at most
+Genomes go out one at a time, in order (`Pool.imap`, chunk 1: an evaluation takes 10 ms to
+seconds, so larger chunks leave a worker idle at the end of a batch), and in batches of at most
 ``batch_size`` so a three-million-genome screen never queues everything at once. A worker
 exits by itself if its parent dies (SIGKILL included), so a killed job leaves no orphans.
 
@@ -172,7 +173,7 @@ class Evaluator:
     def _evaluate_batch(self, batch: np.ndarray) -> list[float]:
         if self._pool is None:
             return [as_fitness_m(self._fn(g.copy())) for g in batch]
-        chunksize = self.chunksize or max(1, len(batch) // (8 * self.workers))
+        chunksize = self.chunksize or 1  # one genome at a time: evaluations vary 100-fold in length
         return list(self._pool.imap(_worker_evaluate, list(batch), chunksize=chunksize))
 
     def close(self) -> None:
