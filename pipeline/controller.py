@@ -15,6 +15,8 @@ Options beyond the paper (`ControllerSettings`, default = the paper's literal en
 ``trunk_reflex_gain_per_rad`` / ``_per_rad_s`` add a trunk-pitch reflex at both hips (the
 hips' signed level gains gain × tilt + rate gain × tilt rate, tilt counter-clockwise, so a
 forward lean recruits the hip extensors) — sensory feedback the paper's future work proposes;
+``trunk_reflex_hips="stance"`` applies that reflex only at a hip whose foot touches the floor
+(decided at the start of every solver step), so the swing leg is not braked by it;
 ``swing_ends_at_heel_strike`` ends a 3-4-5 pass early when the pass's swing foot lands during
 state 5 (`HeelStrikeSchedule`).
 """
@@ -49,10 +51,13 @@ class ControllerSettings:
     trunk_reflex_gain_per_rad: float = 0.0       # hip level added per rad of trunk tilt (0 = the paper)
     trunk_reflex_gain_per_rad_s: float = 0.0     # hip level added per rad/s of trunk tilt rate
     swing_ends_at_heel_strike: bool = False      # foot-contact feedback: see HeelStrikeSchedule
+    trunk_reflex_hips: str = "both"              # "both" hips, or "stance": only a hip whose foot is on the floor
 
     def __post_init__(self):
         if self.duration_mode not in ("literal", "bounded"):
             raise ValueError(f"duration_mode: expected 'literal' or 'bounded', found {self.duration_mode!r}")
+        if self.trunk_reflex_hips not in ("both", "stance"):
+            raise ValueError(f"trunk_reflex_hips: expected 'both' or 'stance', found {self.trunk_reflex_hips!r}")
         if not 0 < self.activation_scale <= 1:
             raise ValueError(f"activation_scale: expected a number in (0, 1], found {self.activation_scale!r}")
         if not 0 < self.duration_min_s < self.duration_max_s:

@@ -379,11 +379,14 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
     # optional trunk-pitch reflex (beyond the paper): both hips' levels follow the HAT's tilt
     # (q[2], counter-clockwise = leaning back) and tilt rate, so a forward lean recruits the
     # hip extensors; levels stay in [-1, 1]
-    gain = controller[35]
-    rate_gain = controller[36]
-    reflex = np.zeros(6)  # 1 where a channel's level follows the reflex unclamped
-    if gain != 0.0 or rate_gain != 0.0:
-        for c in (0, 3):
+    # controller[37:39] weigh it at the right and left hip (1, 1 unless the simulator sets them
+    # from foot contact each step: the stance-hip option)
+    reflex = np.zeros(6)  # the reflex weight where a channel's level follows the reflex unclamped
+    for c in (0, 3):
+        weight = controller[37 + c // 3]
+        gain = controller[35] * weight
+        rate_gain = controller[36] * weight
+        if gain != 0.0 or rate_gain != 0.0:
             v = levels[c] + gain * q[2] + rate_gain * qt[2]
             if v < -1.0:
                 levels[c] = -1.0
@@ -391,7 +394,7 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
                 levels[c] = 1.0
             else:
                 levels[c] = v
-                reflex[c] = 1.0
+                reflex[c] = weight
     grad = np.empty(ncoord)
     pts = np.empty((32, 2))
     total_power = 0.0
@@ -493,13 +496,13 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
                 Jv[n1, c] -= pslope * grad[c]
             ch = muscle_channel[m]
             if reflex[ch] != 0.0:
-                # activation = sign · (level + gain q2 + rate_gain q̇2): T and P are linear in it
-                da = muscle_sign[m]
+                # activation = sign · (level + w gain q2 + w rate_gain q̇2): T and P are linear in it
+                da = muscle_sign[m] * reflex[ch]
                 for r in range(n1):
-                    Jq[r, 2] -= tension / activation * da * gain * grad[r]
-                    Jv[r, 2] -= tension / activation * da * rate_gain * grad[r]
-                Jq[n1, 2] += power / activation * da * gain
-                Jv[n1, 2] += power / activation * da * rate_gain
+                    Jq[r, 2] -= tension / activation * da * controller[35] * grad[r]
+                    Jv[r, 2] -= tension / activation * da * controller[36] * grad[r]
+                Jq[n1, 2] += power / activation * da * controller[35]
+                Jv[n1, 2] += power / activation * da * controller[36]
 
     # --- range-of-motion limits: one-sided spring–damper, never pulling into the limit
     for j in range(njoint):
@@ -873,13 +876,15 @@ class BodyModel:
         self.ncoord = ncoord
         # one parameter array [floats, dynamics, controller]; the named arrays are views of it
         nf, nd = len(floats), len(dynamics)
-        self.params = np.concatenate([floats, dynamics, np.zeros(37)])
+        self.params = np.concatenate([floats, dynamics, np.zeros(39)])
         self.ints = ints
         self.floats = self.params[:nf]
         self.dynamics = self.params[nf:nf + nd]
-        # [5 durations s, 30 signed levels, trunk reflex gain per rad, per rad/s]; write in place
+        # [5 durations s, 30 signed levels, trunk reflex gain per rad, per rad/s, reflex weight
+        # at the right hip, at the left hip]; write in place
         self.controller = self.params[nf + nd:]
         self.controller[0:5] = 1.0
+        self.controller[37:39] = 1.0
         self._out = np.zeros(ncoord)
         self._no_detail = np.zeros((0, 1))
         self.standing_q = self.standing_pose()
@@ -1077,6 +1082,7 @@ class BodyModel:
         self.controller[0:5] = durations_s
         self.controller[5:35] = np.asarray(levels, dtype=float).ravel()
         self.controller[35:37] = trunk_reflex
+        self.controller[37:39] = 1.0
 
     def centre_of_mass(self, q) -> np.ndarray:
         coms = self.positions(q, np.arange(len(self.body.seg_mass)), self.body.seg_com)

@@ -123,7 +123,7 @@ class Simulator:
         self.settings = settings
         self.model = BodyModel(morphology, settings.model)
         self.exu = exu
-        exu.SetWriteToConsole(False)
+        exu.config.printToConsole = False
         self.standing_hip_height_m = float(self.model.standing_q[1])
         body = self.model.body
         seg = {n: i for i, n in enumerate(body.segment_names)}
@@ -188,6 +188,10 @@ class Simulator:
             st["stop_reason"] = "diverged"
             return False
         flags = watch_points(q, *self._watch_args)
+        if self._stance_reflex:
+            controller = self.model.controller
+            controller[37] = 1.0 if flags & RIGHT_FOOT_DOWN else 0.0
+            controller[38] = 1.0 if flags & LEFT_FOOT_DOWN else 0.0
         schedule = st["schedule"]
         if schedule is not None:
             # foot-contact feedback: decide the state here, hold its levels over the step
@@ -238,6 +242,7 @@ class Simulator:
         self.model.set_controller(controller.durations_s, controller.levels,
                                   (cs.trunk_reflex_gain_per_rad, cs.trunk_reflex_gain_per_rad_s))
         self._controller = controller
+        self._stance_reflex = cs.trunk_reflex_hips == "stance"
         schedule = HeelStrikeSchedule(controller.durations_s) if cs.swing_ends_at_heel_strike else None
         self._state = {"schedule": schedule, "state": None, "t_start": 0.0, "last_end": 0.0, "stop_reason": None, "limit_time": None, "limit_x": None, "limit_energy": None,
                        "prev": (0.0, 0.0, 0.0), "fall_x": None, "next_output": 0.0}

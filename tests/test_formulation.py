@@ -202,6 +202,8 @@ def test_analytic_jacobian_matches_central_differences(human, airborne):
     rng = np.random.default_rng(13 + airborne)
     for trial in range(6):
         random_controller(rng, go, reflex=trial >= 3)
+        if trial >= 4:  # the stance-hip option: per-hip reflex weights set from foot contact
+            go.controller[37:39] = (0.0, 1.0) if trial == 4 else (1.0, 0.0)
         q, qt = random_state(rng, go, airborne=airborne)
         if trial % 2:
             q[3] = 2.3   # right hip past its flexion limit

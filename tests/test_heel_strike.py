@@ -1,7 +1,13 @@
 """Foot-contact feedback (beyond the paper): a 3-4-5 pass ends when its swing foot lands."""
-import numpy as np
+from pathlib import Path
 
-from pipeline.controller import HeelStrikeSchedule, swapped_levels
+import numpy as np
+import pytest
+
+from pipeline.controller import ControllerSettings, HeelStrikeSchedule, swapped_levels
+from pipeline.simulate import SimulationSettings, Simulator
+
+HUMAN = Path(__file__).resolve().parents[1] / "morphologies" / "human"
 
 DURATIONS = np.array([0.2, 0.1, 0.3, 0.3, 0.4])  # start-up 0.3 s, a full pass 1.0 s
 
@@ -49,3 +55,42 @@ def test_swapped_levels_exchange_left_and_right():
     levels = np.arange(30.0).reshape(5, 6)
     assert swapped_levels(levels, 2, 0).tolist() == [12, 13, 14, 15, 16, 17]
     assert swapped_levels(levels, 2, 1).tolist() == [15, 16, 17, 12, 13, 14]
+
+
+def test_stance_reflex_acts_only_at_a_hip_whose_foot_is_down():
+    """trunk_reflex_hips='stance': the simulator sets each hip's reflex weight from its
+    foot's contact at the start of every step; a weight of 0 removes the reflex there."""
+    from pipeline.model import BodyModel, ModelSettings
+    from pipeline.morphology import load_morphology
+    from pipeline.simulate import LEFT_FOOT_DOWN, RIGHT_FOOT_DOWN, watch_points
+
+    human = load_morphology(HUMAN)
+    model = BodyModel(human, ModelSettings())
+    q = model.standing_q.copy()
+    q[2] = -0.2  # trunk pitched forward: the reflex recruits the hip extensors
+    levels = np.zeros((5, 6))
+    model.set_controller([1.0] * 5, levels, (2.0, 0.0))
+    _, det, _ = model.forces(0.0, q, np.zeros(model.ncoord))
+    names = model.body.muscle_names
+    act = dict(zip(names, det[0, :len(names)]))
+    assert act["right_hip_extensor"] == pytest.approx(0.4) and act["left_hip_extensor"] == pytest.approx(0.4)
+    model.controller[37:39] = (1.0, 0.0)  # left foot off the floor
+    _, det, _ = model.forces(0.0, q, np.zeros(model.ncoord))
+    act = dict(zip(names, det[0, :len(names)]))
+    assert act["right_hip_extensor"] == pytest.approx(0.4) and act["left_hip_extensor"] == 0.0
+
+    # in a run, the weights follow the feet: standing, both feet are down
+    settings = SimulationSettings(energy_limit_J=3000, time_limit_s=0.05, controller=ControllerSettings(
+        trunk_reflex_gain_per_rad=2.0, trunk_reflex_hips="stance"))
+    sim = Simulator(human, settings)
+    sim.run(np.tile([1.0, -0.03, -0.02, 0.08, -0.03, -0.02, 0.08], 5))
+    flags = watch_points(np.asarray(sim.mbs.systemData.GetODE2Coordinates()), *sim._watch_args)
+    assert flags & RIGHT_FOOT_DOWN and flags & LEFT_FOOT_DOWN
+    np.testing.assert_array_equal(sim.model.controller[37:39], [1.0, 1.0])
+    lifted = model.standing_q.copy()
+    lifted[4] = 0.5   # left hip flexed: the left foot swings clear of the floor
+    lifted[6] = -0.5  # left knee flexed
+    flags = watch_points(lifted, *sim._watch_args)
+    assert flags & RIGHT_FOOT_DOWN and not flags & LEFT_FOOT_DOWN
+    with pytest.raises(ValueError, match="trunk_reflex_hips"):
+        ControllerSettings(trunk_reflex_hips="swing")

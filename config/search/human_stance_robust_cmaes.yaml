@@ -1,0 +1,23 @@
+# Issue 4, session 2: CMA-ES from the shipped gait (morphologies/human/genomes/best.json) with
+# the trunk-pitch reflex acting only at a hip whose foot is on the floor (trunk_reflex_hips:
+# stance), so the swing leg is not braked by it. Robust fitness: the worst score over the
+# walking test's four conditions (search step, half step, body mass x0.95, x1.05); the score is
+# the distance on 3000 J, so a cheaper gait scores higher.
+optimiser: cmaes
+start: shaped
+genome: morphologies/human/genomes/best.json
+factory: pipeline.walking_test:make_robust_fitness
+seed: 21
+generations: 2000
+energy_limit: 3000
+cmaes:
+  sigma0: 0.08
+  popsize: 12
+simulation:
+  step_s: 0.002
+  time_limit_s: 60
+  controller:
+    trunk_reflex_gain_per_rad: 2.0
+    trunk_reflex_gain_per_rad_s: 0.3
+    trunk_reflex_hips: stance
+    swing_ends_at_heel_strike: true
