@@ -59,6 +59,11 @@ class ModelSettings:
     limit_stiffness_N_m_per_rad: float = 5.0e4    # range-of-motion limit spring
     limit_damping_N_m_s_per_rad: float = 3.0e2    # range-of-motion limit damper (inside the limit only)
     joint_damping_N_m_s_per_rad: float = 0.0      # passive viscous damping at every joint (off in the paper)
+    # passive joint springs (beyond the paper, off by default): torque −k (θ − θ_standing) at
+    # every hip, knee or ankle, slack in the standing pose; a passive element the paper lacks
+    hip_stiffness_N_m_per_rad: float = 0.0
+    knee_stiffness_N_m_per_rad: float = 0.0
+    ankle_stiffness_N_m_per_rad: float = 0.0
     mass_scale: float = 1.0                       # multiplies every segment mass and inertia
     gravity_m_per_s2: float = GRAVITY_M_PER_S2
     energy_mass: float = 1000.0                   # the energy coordinate's mass: velocity = E / energy_mass
@@ -105,6 +110,7 @@ class BodyArrays:
     joint_upper: np.ndarray
     joint_flexion_sign: np.ndarray
     k_force_velocity: float
+    joint_kind: list             # (njoint,) "hip", "knee" or "ankle"
 
 
 def _model_point(p) -> tuple[float, float]:
@@ -172,6 +178,7 @@ def body_arrays(morphology: Morphology, settings: ModelSettings = ModelSettings(
         joint_lower=np.array([j.angle_range_rad[0] for j in joints_in_order]),
         joint_upper=np.array([j.angle_range_rad[1] for j in joints_in_order]),
         joint_flexion_sign=np.array([j.flexion_sign for j in joints_in_order]),
+        joint_kind=[j.kind for j in joints_in_order],
         k_force_velocity=morphology.force_velocity_k,
     )
 
@@ -180,6 +187,13 @@ def body_arrays(morphology: Morphology, settings: ModelSettings = ModelSettings(
 # Packing: two flat arrays keep the compiled call's argument list (and dispatch cost) short.
 
 _F_SCALARS = 10  # k_c, d_c, mu, v_eps, k_lim, d_lim, d_joint, k_fv, energy_mass, reserved
+
+
+def joint_stiffness(body: BodyArrays, settings: ModelSettings) -> np.ndarray:
+    """(njoint,) passive spring stiffness of each joint (N m/rad) from its kind."""
+    by_kind = {"hip": settings.hip_stiffness_N_m_per_rad, "knee": settings.knee_stiffness_N_m_per_rad,
+               "ankle": settings.ankle_stiffness_N_m_per_rad}
+    return np.array([by_kind.get(kind, 0.0) for kind in body.joint_kind], dtype=float)
 
 
 def pack(body: BodyArrays, settings: ModelSettings) -> tuple[np.ndarray, np.ndarray]:
@@ -199,7 +213,7 @@ def pack(body: BodyArrays, settings: ModelSettings) -> tuple[np.ndarray, np.ndar
                         settings.joint_damping_N_m_s_per_rad, body.k_force_velocity, settings.energy_mass, 0.0])
     floats = np.concatenate([scalars, body.seg_offset.ravel(), body.seg_chain.ravel(), body.path_local.ravel(),
                              body.muscle_sign, body.muscle_T0, body.muscle_vmax, body.contact_local.ravel(),
-                             body.joint_lower, body.joint_upper])
+                             body.joint_lower, body.joint_upper, joint_stiffness(body, settings)])
     ints[_I_NFLOAT] = len(floats)
     ints[_I_NDYN] = _D_SCALARS + 4 * nseg  # length of `pack_dynamics`
     return np.ascontiguousarray(ints), np.ascontiguousarray(floats)
@@ -505,13 +519,16 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
                 Jv[n1, 2] += power / activation * da * controller[36]
 
     # --- range-of-motion limits: one-sided spring–damper, never pulling into the limit
+    # passive joint springs: the last njoint floats, slack at the standing angle (0)
+    stiffness = floats[floats.shape[0] - njoint:]
     for j in range(njoint):
         c = joint_coord[j]
         theta = q[c]
         omega = qt[c]
-        torque = -d_joint * omega
+        torque = -d_joint * omega - stiffness[j] * theta
         if want_jac:
             Jv[c, c] -= d_joint
+            Jq[c, c] -= stiffness[j]
         if theta > joint_upper[j]:
             over = theta - joint_upper[j]
             g = over / (over + over_ref)

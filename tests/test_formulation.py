@@ -337,3 +337,24 @@ def test_simulator_runs_both_formulations_alike(human):
     assert a.stop_reason == b.stop_reason
     assert b.distance_m == pytest.approx(a.distance_m, abs=1e-6)
     assert b.metabolic_energy_J == pytest.approx(a.metabolic_energy_J, rel=1e-6)
+
+
+def test_passive_joint_springs_add_minus_k_theta(human):
+    """hip/knee/ankle_stiffness_N_m_per_rad: a torque −k θ on every joint of that kind (slack
+    standing), nothing else; the analytic Jacobian carries −k on the diagonal."""
+    from dataclasses import replace
+
+    rng = np.random.default_rng(5)
+    plain = build(human, "generic_ode2")
+    springs = BodyModel(human, replace(ModelSettings(formulation="generic_ode2"), hip_stiffness_N_m_per_rad=30.0,
+                                       knee_stiffness_N_m_per_rad=10.0, ankle_stiffness_N_m_per_rad=200.0))
+    for model in (plain, springs):
+        model.set_controller([0.2] * 5, np.full((5, 6), 0.1))
+    q, qt = random_state(rng, plain, airborne=True)
+    f0, jq0, _ = plain.derivatives(0.1, q, qt)
+    f1, jq1, _ = springs.derivatives(0.1, q, qt)
+    k = np.zeros(NCOORD)
+    for name, coord in zip(plain.body.joint_names, plain.body.joint_coord):
+        k[coord] = {"hip": 30.0, "knee": 10.0, "ankle": 200.0}[name.split("_")[-1]]
+    np.testing.assert_allclose(f1 - f0, -k * q * (k > 0), rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(np.diag(jq1 - jq0), -k, rtol=1e-9, atol=1e-9)
