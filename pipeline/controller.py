@@ -17,6 +17,14 @@ hips' signed level gains gain × tilt + rate gain × tilt rate, tilt counter-clo
 forward lean recruits the hip extensors) — sensory feedback the paper's future work proposes;
 ``trunk_reflex_hips="stance"`` applies that reflex only at a hip whose foot touches the floor
 (decided at the start of every solver step), so the swing leg is not braked by it;
+``servo_gain_per_rad`` (kp) / ``_per_rad_s`` (kd) > 0 turn the genes into target joint angles
+(−1 and +1 the ends of that joint's range of motion, `pipeline.model.BodyModel.servo_targets`)
+and each channel's signed level into kp (θ* − θ) − kd θ̇ in flexion terms, clamped to [−1, 1]:
+a stretch-reflex servo in place of open-loop activations;
+``servo_hips="swing_world"`` (with ``trunk_reflex_hips="stance"``): the SIMBICON arrangement
+(Yin, Loken & van de Panne 2007) — a hip servo acts only while its foot is off the floor and
+aims the thigh's angle to the vertical, moved forward by ``foot_placement_gain_rad_per_m_s``
+× the hip's forward speed; a stance hip only keeps the trunk upright (the trunk reflex);
 ``swing_ends_at_heel_strike`` ends a 3-4-5 pass early when the pass's swing foot lands during
 state 5 (`HeelStrikeSchedule`).
 """
@@ -52,17 +60,39 @@ class ControllerSettings:
     trunk_reflex_gain_per_rad_s: float = 0.0     # hip level added per rad/s of trunk tilt rate
     swing_ends_at_heel_strike: bool = False      # foot-contact feedback: see HeelStrikeSchedule
     trunk_reflex_hips: str = "both"              # "both" hips, or "stance": only a hip whose foot is on the floor
+    servo_gain_per_rad: float = 0.0              # > 0: genes are target joint angles (servo mode), see below
+    servo_gain_per_rad_s: float = 0.0
+    servo_hips: str = "joint"                    # "joint", or "swing_world": SIMBICON-like hips (see below)
+    foot_placement_gain_rad_per_m_s: float = 0.0  # swing_world: thigh target + this x forward hip speed
 
     def __post_init__(self):
         if self.duration_mode not in ("literal", "bounded"):
             raise ValueError(f"duration_mode: expected 'literal' or 'bounded', found {self.duration_mode!r}")
         if self.trunk_reflex_hips not in ("both", "stance"):
             raise ValueError(f"trunk_reflex_hips: expected 'both' or 'stance', found {self.trunk_reflex_hips!r}")
+        if self.servo_gain_per_rad < 0 or self.servo_gain_per_rad_s < 0:
+            raise ValueError("servo_gain_per_rad, servo_gain_per_rad_s: expected numbers >= 0, found "
+                             f"{self.servo_gain_per_rad}, {self.servo_gain_per_rad_s}")
+        if self.servo_hips not in ("joint", "swing_world"):
+            raise ValueError(f"servo_hips: expected 'joint' or 'swing_world', found {self.servo_hips!r}")
+        if self.servo_hips == "swing_world" and not (self.servo and self.trunk_reflex_hips == "stance"):
+            raise ValueError("servo_hips: 'swing_world' needs servo mode (servo_gain_per_rad > 0) and "
+                             f"trunk_reflex_hips: stance, found {self.servo_gain_per_rad}, {self.trunk_reflex_hips!r}")
+        if self.servo and self.activation_scale != 1:
+            raise ValueError("activation_scale: servo mode (servo_gain_per_rad > 0) maps genes onto joint ranges; "
+                             f"expected 1, found {self.activation_scale!r}")
         if not 0 < self.activation_scale <= 1:
             raise ValueError(f"activation_scale: expected a number in (0, 1], found {self.activation_scale!r}")
         if not 0 < self.duration_min_s < self.duration_max_s:
             raise ValueError("duration_min_s, duration_max_s: expected 0 < min < max, found "
                              f"{self.duration_min_s}, {self.duration_max_s}")
+
+
+def _servo(self) -> bool:
+    return self.servo_gain_per_rad > 0 or self.servo_gain_per_rad_s > 0
+
+
+ControllerSettings.servo = property(_servo, doc="True in servo mode (genes are target joint angles).")
 
 
 def check_genome(values, where: str = "genome") -> np.ndarray:

@@ -75,6 +75,12 @@ class ModelSettings:
         return asdict(self)
 
 
+# the controller array the compiled code reads: [5 durations s, 30 signed levels (or servo
+# targets, rad), trunk reflex gain per rad, per rad/s, reflex weight at the right hip, at the
+# left hip, servo on (0/1), servo gain per rad, per rad/s, 6 channel coordinates, 6 channel
+# flexion signs, SIMBICON-like hips on (0/1), foot placement gain rad per m/s]
+CONTROLLER_LENGTH = 56
+
 # layout of the packed integer array (header then tables)
 _I_NSEG, _I_NCOORD, _I_NMUS, _I_NPATH, _I_NCONTACT, _I_NJOINT, _I_NFLOAT, _I_NDYN = range(8)
 _I_HEADER = 8
@@ -390,25 +396,50 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
     # --- muscles: path length L, gradient G = ∂L/∂q, shortening velocity v = −G·q̇
     levels = np.empty(6)
     channel_levels(t, controller[0:5], controller[5:35].reshape((5, 6)), levels)
-    # optional trunk-pitch reflex (beyond the paper): both hips' levels follow the HAT's tilt
+    # optional servo mode (beyond the paper, controller[39] = 1): the six values are target
+    # joint angles θ* (rad, coordinate sense) and each channel's level is
+    # s (kp (θ* − θ) − kd θ̇), s = +1 if flexion turns that joint's coordinate positive
+    # (controller[40:42] = kp per rad, kd per rad/s; [42:48] coordinate, [48:54] s per channel)
+    dlev_q = np.zeros((6, ncoord))   # ∂level/∂q, ∂level/∂q̇ of each channel while unclamped
+    dlev_qt = np.zeros((6, ncoord))
+    # With controller[54] = 1 (SIMBICON-like hips, Yin et al. 2007) a hip servo acts only while
+    # its foot is off the floor (weight 1 − controller[37 + side]), on the thigh's angle to the
+    # vertical (q[2] + θ), its target moved by controller[55] rad per m/s of forward hip speed
+    # (foot placement); the stance hip is left to the trunk reflex below.
+    if controller[39] != 0.0:
+        kp = controller[40]
+        kd = controller[41]
+        for c in range(6):
+            j = int(controller[42 + c])
+            sj = controller[48 + c]
+            if controller[54] != 0.0 and (c == 0 or c == 3):
+                w = 1.0 - controller[37 + c // 3]
+                target = levels[c] + sj * controller[55] * qt[0]
+                levels[c] = w * sj * (kp * (target - q[2] - q[j]) - kd * (qt[2] + qt[j]))
+                dlev_q[c, j] = -w * sj * kp
+                dlev_q[c, 2] = -w * sj * kp
+                dlev_qt[c, j] = -w * sj * kd
+                dlev_qt[c, 2] = -w * sj * kd
+                dlev_qt[c, 0] = w * kp * controller[55]
+            else:
+                levels[c] = sj * (kp * (levels[c] - q[j]) - kd * qt[j])
+                dlev_q[c, j] = -sj * kp
+                dlev_qt[c, j] = -sj * kd
+    # optional trunk-pitch reflex (beyond the paper): the hips' levels follow the HAT's tilt
     # (q[2], counter-clockwise = leaning back) and tilt rate, so a forward lean recruits the
-    # hip extensors; levels stay in [-1, 1]
-    # controller[37:39] weigh it at the right and left hip (1, 1 unless the simulator sets them
-    # from foot contact each step: the stance-hip option)
-    reflex = np.zeros(6)  # the reflex weight where a channel's level follows the reflex unclamped
+    # hip extensors; controller[37:39] weigh it at the right and left hip (1, 1 unless the
+    # simulator sets them from foot contact each step: the stance-hip option)
     for c in (0, 3):
         weight = controller[37 + c // 3]
-        gain = controller[35] * weight
-        rate_gain = controller[36] * weight
-        if gain != 0.0 or rate_gain != 0.0:
-            v = levels[c] + gain * q[2] + rate_gain * qt[2]
-            if v < -1.0:
-                levels[c] = -1.0
-            elif v > 1.0:
-                levels[c] = 1.0
-            else:
-                levels[c] = v
-                reflex[c] = weight
+        levels[c] += controller[35] * weight * q[2] + controller[36] * weight * qt[2]
+        dlev_q[c, 2] += controller[35] * weight
+        dlev_qt[c, 2] += controller[36] * weight
+    # levels stay in [−1, 1]; a clamped level does not move with the state
+    for c in range(6):
+        if levels[c] > 1.0 or levels[c] < -1.0:
+            levels[c] = 1.0 if levels[c] > 1.0 else -1.0
+            dlev_q[c, :] = 0.0
+            dlev_qt[c, :] = 0.0
     grad = np.empty(ncoord)
     pts = np.empty((32, 2))
     total_power = 0.0
@@ -508,15 +539,19 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
             for c in range(n1):
                 Jq[n1, c] -= pslope * hqt[c]
                 Jv[n1, c] -= pslope * grad[c]
+            # activation = sign · level(q, q̇) while unclamped: T and P are linear in it
             ch = muscle_channel[m]
-            if reflex[ch] != 0.0:
-                # activation = sign · (level + w gain q2 + w rate_gain q̇2): T and P are linear in it
-                da = muscle_sign[m] * reflex[ch]
+            da = muscle_sign[m] / activation
+            for c in range(n1):
+                gq = dlev_q[ch, c]
+                gv = dlev_qt[ch, c]
+                if gq == 0.0 and gv == 0.0:
+                    continue
                 for r in range(n1):
-                    Jq[r, 2] -= tension / activation * da * controller[35] * grad[r]
-                    Jv[r, 2] -= tension / activation * da * controller[36] * grad[r]
-                Jq[n1, 2] += power / activation * da * controller[35]
-                Jv[n1, 2] += power / activation * da * controller[36]
+                    Jq[r, c] -= tension * da * gq * grad[r]
+                    Jv[r, c] -= tension * da * gv * grad[r]
+                Jq[n1, c] += power * da * gq
+                Jv[n1, c] += power * da * gv
 
     # --- range-of-motion limits: one-sided spring–damper, never pulling into the limit
     # passive joint springs: the last njoint floats, slack at the standing angle (0)
@@ -893,15 +928,18 @@ class BodyModel:
         self.ncoord = ncoord
         # one parameter array [floats, dynamics, controller]; the named arrays are views of it
         nf, nd = len(floats), len(dynamics)
-        self.params = np.concatenate([floats, dynamics, np.zeros(39)])
+        self.params = np.concatenate([floats, dynamics, np.zeros(CONTROLLER_LENGTH)])
         self.ints = ints
         self.floats = self.params[:nf]
         self.dynamics = self.params[nf:nf + nd]
-        # [5 durations s, 30 signed levels, trunk reflex gain per rad, per rad/s, reflex weight
-        # at the right hip, at the left hip]; write in place
+        # see CONTROLLER_LENGTH; write in place
         self.controller = self.params[nf + nd:]
         self.controller[0:5] = 1.0
         self.controller[37:39] = 1.0
+        joint_of = {name: j for j, name in enumerate(self.body.joint_names)}
+        self._channel_joint = np.array([joint_of[name] for name in CHANNELS], dtype=np.int64)
+        self.controller[42:48] = self.body.joint_coord[self._channel_joint]
+        self.controller[48:54] = self.body.joint_flexion_sign[self._channel_joint]
         self._out = np.zeros(ncoord)
         self._no_detail = np.zeros((0, 1))
         self.standing_q = self.standing_pose()
@@ -1093,13 +1131,27 @@ class BodyModel:
         _, det, _ = self.forces(0.0, q, np.zeros(self.ncoord))
         return det[3, :len(self.body.muscle_names)].copy()
 
-    def set_controller(self, durations_s, levels, trunk_reflex=(0.0, 0.0)) -> None:
-        """Write a schedule (5 durations s, (5, 6) signed levels) and the trunk reflex
-        (gain per rad, per rad/s) where the force function reads them."""
+    def set_controller(self, durations_s, levels, trunk_reflex=(0.0, 0.0), servo=(0.0, 0.0),
+                       swing_hip_servo=(False, 0.0)) -> None:
+        """Write a schedule (5 durations s, (5, 6) signed levels), the trunk reflex (gain per
+        rad, per rad/s) and the servo gains (per rad, per rad/s) where the force function reads
+        them. With a servo gain, ``levels`` are target joint angles (rad, see `servo_targets`);
+        ``swing_hip_servo`` = (on, foot placement gain rad per m/s): the SIMBICON-like hips."""
         self.controller[0:5] = durations_s
         self.controller[5:35] = np.asarray(levels, dtype=float).ravel()
         self.controller[35:37] = trunk_reflex
         self.controller[37:39] = 1.0
+        self.controller[39] = 1.0 if any(servo) else 0.0
+        self.controller[40:42] = servo
+        self.controller[54] = 1.0 if swing_hip_servo[0] else 0.0
+        self.controller[55] = swing_hip_servo[1]
+
+    def servo_targets(self, genes) -> np.ndarray:
+        """Genes (…, 6) in [−1, 1] → target joint angles (rad, coordinate sense) per channel:
+        −1 and +1 are the two ends of that joint's range of motion, 0 its middle."""
+        lower = self.body.joint_lower[self._channel_joint]
+        upper = self.body.joint_upper[self._channel_joint]
+        return 0.5 * (lower + upper) + 0.5 * (upper - lower) * np.asarray(genes, dtype=float)
 
     def centre_of_mass(self, q) -> np.ndarray:
         coms = self.positions(q, np.arange(len(self.body.seg_mass)), self.body.seg_com)

@@ -199,7 +199,7 @@ class Simulator:
             state, swapped = schedule.update(t, down)
             controller = self.model.controller
             controller[0] = 1e30  # state 1 forever: the force function reads row 0
-            controller[5:11] = swapped_levels(self._controller.levels, state, swapped)
+            controller[5:11] = swapped_levels(self._levels, state, swapped)
             st["state"] = (state + 1, swapped)
         if self._recording is not None and t >= st["next_output"] - 1e-12:
             self._recording.append((t, q.copy(), qt.copy(), st["state"]))
@@ -239,8 +239,12 @@ class Simulator:
         genome = check_genome(genome)
         controller = Controller.from_genome(genome, self.settings.controller)
         cs = self.settings.controller
-        self.model.set_controller(controller.durations_s, controller.levels,
-                                  (cs.trunk_reflex_gain_per_rad, cs.trunk_reflex_gain_per_rad_s))
+        # servo mode: the genes' levels become target joint angles (rad)
+        self._levels = self.model.servo_targets(controller.levels) if cs.servo else controller.levels
+        self.model.set_controller(controller.durations_s, self._levels,
+                                  (cs.trunk_reflex_gain_per_rad, cs.trunk_reflex_gain_per_rad_s),
+                                  (cs.servo_gain_per_rad, cs.servo_gain_per_rad_s),
+                                  (cs.servo_hips == "swing_world", cs.foot_placement_gain_rad_per_m_s))
         self._controller = controller
         self._stance_reflex = cs.trunk_reflex_hips == "stance"
         schedule = HeelStrikeSchedule(controller.durations_s) if cs.swing_ends_at_heel_strike else None

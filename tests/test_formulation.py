@@ -358,3 +358,37 @@ def test_passive_joint_springs_add_minus_k_theta(human):
         k[coord] = {"hip": 30.0, "knee": 10.0, "ankle": 200.0}[name.split("_")[-1]]
     np.testing.assert_allclose(f1 - f0, -k * q * (k > 0), rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(np.diag(jq1 - jq0), -k, rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("hips", ["joint", "swing_world"])
+def test_servo_mode_jacobian_matches_central_differences(human, hips):
+    """Servo mode (levels from target angles and the state) with the trunk reflex: the analytic
+    Jacobian still matches central differences, including the SIMBICON-like swing hip."""
+    go = build(human, "generic_ode2")
+    rng = np.random.default_rng(29)
+    for trial in range(4):
+        targets = go.servo_targets(rng.uniform(-1, 1, (5, 6)))
+        go.set_controller(rng.uniform(0.05, 0.3, 5), targets, (rng.uniform(-3, 3), rng.uniform(-0.5, 0.5)),
+                          (rng.uniform(1, 8), rng.uniform(0.05, 1.0)), (hips == "swing_world", rng.uniform(0, 0.4)))
+        go.controller[37:39] = [(1.0, 0.0), (0.0, 1.0), (0.0, 0.0), (1.0, 1.0)][trial]
+        q, qt = random_state(rng, go, airborne=trial % 2 == 1, speed=0.5)
+        t = rng.uniform(0.0, 1.0)
+        _, jq, jv = go.derivatives(t, q, qt)
+        nq, nv = central_differences(go, t, q, qt)
+        for got, want in ((jq, nq), (jv, nv)):
+            scale = np.abs(want).max(axis=1, keepdims=True) + 1e-3
+            np.testing.assert_array_less(np.abs(got - want) / scale, 1e-5)
+
+
+def test_servo_holds_a_joint_at_its_target(human):
+    """A servo level is kp (θ* − θ) − kd θ̇ in flexion terms: at a hip flexed past its target the
+    hip extensor is recruited in proportion to the error."""
+    go = build(human, "generic_ode2")
+    targets = np.zeros((5, 6))  # every joint aimed at its standing angle
+    go.set_controller([1.0] * 5, targets, (0.0, 0.0), (2.0, 0.0))
+    q = go.standing_q.copy()
+    q[3] = 0.1  # right hip flexed 0.1 rad
+    _, det, _ = go.forces(0.0, q, np.zeros(NCOORD))
+    act = dict(zip(go.body.muscle_names, det[0, :len(go.body.muscle_names)]))
+    assert act["right_hip_extensor"] == pytest.approx(0.2) and act["right_hip_flexor"] == 0.0
+    assert act["left_hip_extensor"] == 0.0 and act["left_hip_flexor"] == 0.0
