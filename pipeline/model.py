@@ -430,10 +430,11 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
     # hip extensors; controller[37:39] weigh it at the right and left hip (1, 1 unless the
     # simulator sets them from foot contact each step: the stance-hip option)
     for c in (0, 3):
-        weight = controller[37 + c // 3]
-        levels[c] += controller[35] * weight * q[2] + controller[36] * weight * qt[2]
-        dlev_q[c, 2] += controller[35] * weight
-        dlev_qt[c, 2] += controller[36] * weight
+        gain = controller[35] * controller[37 + c // 3]
+        rate_gain = controller[36] * controller[37 + c // 3]
+        levels[c] = levels[c] + gain * q[2] + rate_gain * qt[2]
+        dlev_q[c, 2] += gain
+        dlev_qt[c, 2] += rate_gain
     # levels stay in [−1, 1]; a clamped level does not move with the state
     for c in range(6):
         if levels[c] > 1.0 or levels[c] < -1.0:
