@@ -202,7 +202,7 @@ class Simulator:
             controller[5:11] = swapped_levels(self._levels, state, swapped)
             st["state"] = (state + 1, swapped)
         if self._recording is not None and t >= st["next_output"] - 1e-12:
-            self._recording.append((t, q.copy(), qt.copy(), st["state"]))
+            self._recording.append((t, q.copy(), qt.copy(), st["state"], self.model.controller.copy()))
             st["next_output"] += 1.0 / self.settings.output_rate_Hz
         if st["limit_time"] is None and energy >= self.settings.energy_limit_J:
             e0, x0, t0 = st["prev"]
@@ -299,7 +299,8 @@ class Simulator:
         samples = self._recording
         self._recording = None
         return evaluation, {"time_s": np.array([s[0] for s in samples]), "q": np.array([s[1] for s in samples]),
-                            "qt": np.array([s[2] for s in samples]), "state": [s[3] for s in samples]}
+                            "qt": np.array([s[2] for s in samples]), "state": [s[3] for s in samples],
+                            "controller": np.array([s[4] for s in samples])}
 
     def trajectory_table(self, samples: dict):
         """Turn raw samples into the trajectory DataFrame (columns documented in README)."""
@@ -323,7 +324,10 @@ class Simulator:
         nmus = len(body.muscle_names)
         ncon = len(body.contact_names)
         states = samples.get("state") or [None] * len(samples["time_s"])
-        for t, q, qt, recorded in zip(samples["time_s"], samples["q"], samples["qt"], states):
+        # the controller array the solver held over each sample's step (feedback and servo
+        # targets included); older samples without it are rebuilt from the schedule
+        held = samples.get("controller")
+        for i, (t, q, qt, recorded) in enumerate(zip(samples["time_s"], samples["q"], samples["qt"], states)):
             row = {"time_s": t}
             state, swapped = recorded if recorded is not None else controller.state_at(t)
             row["state"] = state
@@ -336,7 +340,9 @@ class Simulator:
                 row[f"{name}_x_m"], row[f"{name}_y_m"] = p
             com = model.centre_of_mass(q)
             row["com_x_m"], row["com_y_m"] = com
-            if recorded is not None:  # foot-contact feedback: the levels the solver held
+            if held is not None:
+                model.controller[:] = held[i]
+            elif recorded is not None:  # foot-contact feedback: the levels the solver held
                 model.controller[0] = 1e30
                 model.controller[5:11] = swapped_levels(controller.levels, state - 1, swapped)
             _, det, power = model.forces(t, q, qt)

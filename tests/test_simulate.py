@@ -89,6 +89,27 @@ def test_metabolic_energy_is_the_integral_of_recorded_power(simulator):
     assert (np.diff(table["metabolic_energy_J"]) >= -1e-9).all()
 
 
+@pytest.mark.parametrize("controller", [
+    {"trunk_reflex_gain_per_rad": 2.0, "trunk_reflex_gain_per_rad_s": 0.3, "trunk_reflex_hips": "stance",
+     "swing_ends_at_heel_strike": True},
+    {"duration_mode": "bounded", "servo_gain_per_rad": 4.0, "servo_gain_per_rad_s": 0.3, "servo_hips": "swing_world",
+     "foot_placement_gain_rad_per_m_s": 0.2, "trunk_reflex_gain_per_rad": 3.0, "trunk_reflex_hips": "stance",
+     "swing_ends_at_heel_strike": True},
+])
+def test_recorded_power_of_feedback_controllers_integrates_to_the_energy(controller):
+    """The trajectory's muscle states come from the controller the solver held at each step
+    (feedback, servo targets), so its power still integrates to the metabolic energy."""
+    settings = SimulationSettings.from_dict({"energy_limit_J": 5000, "time_limit_s": 1.5, "output_rate_Hz": 500,
+                                             "controller": controller})
+    sim = Simulator(HUMAN_DIR, settings)
+    ev, samples = sim.run(_random_genome(3) * 0.5, record=True)
+    table = sim.trajectory_table(samples)
+    assert ev.metabolic_energy_J > 50.0
+    integral = np.trapezoid(table["metabolic_power_W"], table["time_s"])
+    recorded = table["metabolic_energy_J"].iloc[-1] - table["metabolic_energy_J"].iloc[0]
+    assert integral == pytest.approx(recorded, rel=0.03)
+
+
 def test_trajectory_starts_at_time_zero_in_the_standing_pose(simulator):
     _, samples = simulator.run(STRONG, record=True)
     assert samples["time_s"][0] == 0.0
