@@ -20,7 +20,8 @@ forward lean recruits the hip extensors) — sensory feedback the paper's future
 ``servo_gain_per_rad`` (kp) / ``_per_rad_s`` (kd) > 0 turn the genes into target joint angles
 (−1 and +1 the ends of that joint's range of motion, `pipeline.model.BodyModel.servo_targets`)
 and each channel's signed level into kp (θ* − θ) − kd θ̇ in flexion terms, clamped to [−1, 1]:
-a stretch-reflex servo in place of open-loop activations;
+a stretch-reflex servo in place of open-loop activations (``servo_joints="hips"``: at the hips
+only, the knee and ankle genes staying activations as in the paper);
 ``servo_hips="swing_world"`` (with ``trunk_reflex_hips="stance"``): the SIMBICON arrangement
 (Yin, Loken & van de Panne 2007) — a hip servo acts only while its foot is off the floor and
 aims the thigh's angle to the vertical, moved forward by ``foot_placement_gain_rad_per_m_s``
@@ -63,6 +64,7 @@ class ControllerSettings:
     servo_gain_per_rad: float = 0.0              # > 0: genes are target joint angles (servo mode), see below
     servo_gain_per_rad_s: float = 0.0
     servo_hips: str = "joint"                    # "joint", or "swing_world": SIMBICON-like hips (see below)
+    servo_joints: str = "all"                    # "all", or "hips": knees and ankles keep open-loop activations
     foot_placement_gain_rad_per_m_s: float = 0.0  # swing_world: thigh target + this x forward hip speed
 
     def __post_init__(self):
@@ -73,6 +75,8 @@ class ControllerSettings:
         if self.servo_gain_per_rad < 0 or self.servo_gain_per_rad_s < 0:
             raise ValueError("servo_gain_per_rad, servo_gain_per_rad_s: expected numbers >= 0, found "
                              f"{self.servo_gain_per_rad}, {self.servo_gain_per_rad_s}")
+        if self.servo_joints not in ("all", "hips"):
+            raise ValueError(f"servo_joints: expected 'all' or 'hips', found {self.servo_joints!r}")
         if self.servo_hips not in ("joint", "swing_world"):
             raise ValueError(f"servo_hips: expected 'joint' or 'swing_world', found {self.servo_hips!r}")
         if self.servo_hips == "swing_world" and not (self.servo and self.trunk_reflex_hips == "stance"):

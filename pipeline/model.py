@@ -78,8 +78,9 @@ class ModelSettings:
 # the controller array the compiled code reads: [5 durations s, 30 signed levels (or servo
 # targets, rad), trunk reflex gain per rad, per rad/s, reflex weight at the right hip, at the
 # left hip, servo on (0/1), servo gain per rad, per rad/s, 6 channel coordinates, 6 channel
-# flexion signs, SIMBICON-like hips on (0/1), foot placement gain rad per m/s]
-CONTROLLER_LENGTH = 56
+# flexion signs, SIMBICON-like hips on (0/1), foot placement gain rad per m/s, servo at the
+# hips only (0/1)]
+CONTROLLER_LENGTH = 57
 
 # layout of the packed integer array (header then tables)
 _I_NSEG, _I_NCOORD, _I_NMUS, _I_NPATH, _I_NCONTACT, _I_NJOINT, _I_NFLOAT, _I_NDYN = range(8)
@@ -410,6 +411,8 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
         kp = controller[40]
         kd = controller[41]
         for c in range(6):
+            if controller[56] != 0.0 and c != 0 and c != 3:
+                continue  # servo at the hips only: knees and ankles keep the genes' activations
             j = int(controller[42 + c])
             sj = controller[48 + c]
             if controller[54] != 0.0 and (c == 0 or c == 3):
@@ -1133,11 +1136,12 @@ class BodyModel:
         return det[3, :len(self.body.muscle_names)].copy()
 
     def set_controller(self, durations_s, levels, trunk_reflex=(0.0, 0.0), servo=(0.0, 0.0),
-                       swing_hip_servo=(False, 0.0)) -> None:
+                       swing_hip_servo=(False, 0.0), servo_hips_only=False) -> None:
         """Write a schedule (5 durations s, (5, 6) signed levels), the trunk reflex (gain per
         rad, per rad/s) and the servo gains (per rad, per rad/s) where the force function reads
         them. With a servo gain, ``levels`` are target joint angles (rad, see `servo_targets`);
-        ``swing_hip_servo`` = (on, foot placement gain rad per m/s): the SIMBICON-like hips."""
+        ``swing_hip_servo`` = (on, foot placement gain rad per m/s): the SIMBICON-like hips;
+        ``servo_hips_only``: knees and ankles keep open-loop activations."""
         self.controller[0:5] = durations_s
         self.controller[5:35] = np.asarray(levels, dtype=float).ravel()
         self.controller[35:37] = trunk_reflex
@@ -1146,13 +1150,20 @@ class BodyModel:
         self.controller[40:42] = servo
         self.controller[54] = 1.0 if swing_hip_servo[0] else 0.0
         self.controller[55] = swing_hip_servo[1]
+        self.controller[56] = 1.0 if servo_hips_only else 0.0
 
-    def servo_targets(self, genes) -> np.ndarray:
+    def servo_targets(self, genes, hips_only: bool = False) -> np.ndarray:
         """Genes (…, 6) in [−1, 1] → target joint angles (rad, coordinate sense) per channel:
-        −1 and +1 are the two ends of that joint's range of motion, 0 its middle."""
+        −1 and +1 are the two ends of that joint's range of motion, 0 its middle. With
+        ``hips_only`` the knee and ankle genes are returned unchanged (activations)."""
+        genes = np.asarray(genes, dtype=float)
         lower = self.body.joint_lower[self._channel_joint]
         upper = self.body.joint_upper[self._channel_joint]
-        return 0.5 * (lower + upper) + 0.5 * (upper - lower) * np.asarray(genes, dtype=float)
+        targets = 0.5 * (lower + upper) + 0.5 * (upper - lower) * genes
+        if hips_only:
+            keep = np.array([c not in (0, 3) for c in range(6)])
+            targets[..., keep] = genes[..., keep]
+        return targets
 
     def centre_of_mass(self, q) -> np.ndarray:
         coms = self.positions(q, np.arange(len(self.body.seg_mass)), self.body.seg_com)

@@ -240,11 +240,12 @@ class Simulator:
         controller = Controller.from_genome(genome, self.settings.controller)
         cs = self.settings.controller
         # servo mode: the genes' levels become target joint angles (rad)
-        self._levels = self.model.servo_targets(controller.levels) if cs.servo else controller.levels
+        hips_only = cs.servo_joints == "hips"
+        self._levels = self.model.servo_targets(controller.levels, hips_only) if cs.servo else controller.levels
         self.model.set_controller(controller.durations_s, self._levels,
                                   (cs.trunk_reflex_gain_per_rad, cs.trunk_reflex_gain_per_rad_s),
                                   (cs.servo_gain_per_rad, cs.servo_gain_per_rad_s),
-                                  (cs.servo_hips == "swing_world", cs.foot_placement_gain_rad_per_m_s))
+                                  (cs.servo_hips == "swing_world", cs.foot_placement_gain_rad_per_m_s), hips_only)
         self._controller = controller
         self._stance_reflex = cs.trunk_reflex_hips == "stance"
         schedule = HeelStrikeSchedule(controller.durations_s) if cs.swing_ends_at_heel_strike else None

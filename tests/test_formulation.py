@@ -360,7 +360,7 @@ def test_passive_joint_springs_add_minus_k_theta(human):
     np.testing.assert_allclose(np.diag(jq1 - jq0), -k, rtol=1e-9, atol=1e-9)
 
 
-@pytest.mark.parametrize("hips", ["joint", "swing_world"])
+@pytest.mark.parametrize("hips", ["joint", "swing_world", "hips_only"])
 def test_servo_mode_jacobian_matches_central_differences(human, hips):
     """Servo mode (levels from target angles and the state) with the trunk reflex: the analytic
     Jacobian still matches central differences, including the SIMBICON-like swing hip."""
@@ -369,7 +369,8 @@ def test_servo_mode_jacobian_matches_central_differences(human, hips):
     for trial in range(4):
         targets = go.servo_targets(rng.uniform(-1, 1, (5, 6)))
         go.set_controller(rng.uniform(0.05, 0.3, 5), targets, (rng.uniform(-3, 3), rng.uniform(-0.5, 0.5)),
-                          (rng.uniform(1, 8), rng.uniform(0.05, 1.0)), (hips == "swing_world", rng.uniform(0, 0.4)))
+                          (rng.uniform(1, 8), rng.uniform(0.05, 1.0)), (hips != "joint", rng.uniform(0, 0.4)),
+                          hips == "hips_only")
         go.controller[37:39] = [(1.0, 0.0), (0.0, 1.0), (0.0, 0.0), (1.0, 1.0)][trial]
         q, qt = random_state(rng, go, airborne=trial % 2 == 1, speed=0.5)
         t = rng.uniform(0.0, 1.0)
@@ -392,3 +393,11 @@ def test_servo_holds_a_joint_at_its_target(human):
     act = dict(zip(go.body.muscle_names, det[0, :len(go.body.muscle_names)]))
     assert act["right_hip_extensor"] == pytest.approx(0.2) and act["right_hip_flexor"] == 0.0
     assert act["left_hip_extensor"] == 0.0 and act["left_hip_flexor"] == 0.0
+    # servo at the hips only: the knee and ankle genes are activations again
+    genes = np.full((5, 6), 0.3)
+    go.set_controller([1.0] * 5, go.servo_targets(genes, hips_only=True), (0.0, 0.0), (2.0, 0.0),
+                      servo_hips_only=True)
+    _, det, _ = go.forces(0.0, go.standing_q, np.zeros(NCOORD))
+    act = dict(zip(go.body.muscle_names, det[0, :len(go.body.muscle_names)]))
+    assert act["right_knee_flexor"] == pytest.approx(0.3) and act["left_ankle_flexor"] == pytest.approx(0.3)
+    assert act["right_hip_flexor"] > 0.3  # the hip aims at the middle of its range: far from standing

@@ -52,9 +52,26 @@ RANGES = dict(d1=(0, 1), d2=(0, 1), d3=(0, 1), d4=(0, 1), d5=(0, 1), push_h=(-10
               lean_h=(-10, 20), sw_h=(0, 60), sw_k=(0, 90), sw_a=(-20, 30), st_h=(-10, 10), st_k=(0, 30),
               st_a=(-10, 40), sw_h2=(0, 60), sw_k2=(0, 90), st_a2=(-10, 40), land_h=(0, 50), land_k=(0, 30),
               st_h2=(-10, 20), kp=(1, 10), kd=(0.05, 1.0), tg=(0, 8), tr=(0, 1.5), cv=(0, 0.6))
+# --recipe hips: servo at the hips only; knee and ankle genes are signed activations
+# (+ flexor, − extensor; ankle flexor = plantarflexor), as in the paper
+RANGES_HIPS = dict(d1=(0, 1), d2=(0, 1), d3=(0, 1), d4=(0, 1), d5=(0, 1), sw_h=(0, 60), sw_h2=(0, 60),
+                   land_h=(0, 50), k0=(0, 0.3), a0=(-0.2, 0.4), push_a=(0, 0.8), swk=(0, 0.6), ankle_up=(0, 0.5),
+                   stk=(0, 0.3), sta=(-0.2, 0.6), swk2=(-0.4, 0.4), sta2=(-0.2, 0.8), land_k=(0, 0.5),
+                   kp=(1, 10), kd=(0.05, 1.0), tg=(0, 8), tr=(0, 1.5), cv=(0, 0.6))
+RECIPES = {"all": RANGES, "hips": RANGES_HIPS}
+DURATIONS = ("d1", "d2", "d3", "d4", "d5")  # bounded-duration genes, searched as they are
 KEYS = list(RANGES)
 LOW = np.array([RANGES[k][0] for k in KEYS], dtype=float)
 HIGH = np.array([RANGES[k][1] for k in KEYS], dtype=float)
+
+
+def use_recipe(name: str) -> None:
+    """Select the recipe whose values are searched (module-level KEYS, LOW, HIGH)."""
+    global KEYS, LOW, HIGH
+    ranges = RECIPES[name]
+    KEYS = list(ranges)
+    LOW = np.array([ranges[k][0] for k in KEYS], dtype=float)
+    HIGH = np.array([ranges[k][1] for k in KEYS], dtype=float)
 
 
 class Recipe:
@@ -78,6 +95,8 @@ class Recipe:
         return [float(duration_gene)] + [self.gene(c, v) for c, v in enumerate(flexions_deg)]
 
     def genome(self, p: dict) -> np.ndarray:
+        if "k0" in p:
+            return self.genome_hips(p)
         # channels: right hip, knee, ankle, left hip, knee, ankle (ankle flexion = plantarflexion)
         return np.array(self.state(p["d1"], 0, 0, 0, 0, 0, 0)
                         + self.state(p["d2"], -p["push_h"], 3, p["push_a"], p["lean_h"], 3, 0)
@@ -86,30 +105,52 @@ class Recipe:
                         + self.state(p["d5"], p["land_h"], p["land_k"], 0, -p["st_h2"], p["st_k"], p["st_a2"]))
 
 
+    def genome_hips(self, p: dict) -> np.ndarray:
+        """Hips as servo targets (thigh to the vertical, degrees; a stance hip's is unused),
+        knees and ankles as signed activations."""
+        def st(d, rh, rk, ra, lh, lk, la):
+            return [float(d), self.gene(0, rh), float(rk), float(ra), self.gene(3, lh), float(lk), float(la)]
+        return np.clip(np.array(st(p["d1"], 0, -p["k0"], p["a0"], 0, -p["k0"], p["a0"])
+                                + st(p["d2"], 0, -p["k0"], p["push_a"], 0, -p["stk"], p["a0"])
+                                + st(p["d3"], p["sw_h"], p["swk"], -p["ankle_up"], 0, -p["stk"], p["sta"])
+                                + st(p["d4"], p["sw_h2"], p["swk2"], -p["ankle_up"], 0, -p["stk"], p["sta2"])
+                                + st(p["d5"], p["land_h"], -p["land_k"], 0, 0, -p["stk"], p["sta2"])), -1, 1)
+
+
 def settings_dict(p: dict, energy_limit_J: float = 3000.0, step_s: float = 0.002) -> dict:
     """The simulation settings a recipe needs (the gains are settings, not genes)."""
     return {"step_s": step_s, "energy_limit_J": energy_limit_J, "time_limit_s": 60.0,
             "controller": {"duration_mode": "bounded", "servo_gain_per_rad": p["kp"], "servo_gain_per_rad_s": p["kd"],
                            "servo_hips": "swing_world", "foot_placement_gain_rad_per_m_s": p["cv"],
                            "trunk_reflex_gain_per_rad": p["tg"], "trunk_reflex_gain_per_rad_s": p["tr"],
-                           "trunk_reflex_hips": "stance", "swing_ends_at_heel_strike": True}}
+                           "trunk_reflex_hips": "stance", "swing_ends_at_heel_strike": True,
+                           "servo_joints": "hips" if "k0" in p else "all"}}
 
 
 def recipe_values(x) -> dict:
     x = np.clip(np.asarray(x, dtype=float), 0.0, 1.0)
-    return {k: float(x[i]) if k.startswith("d") else float(LOW[i] + x[i] * (HIGH[i] - LOW[i]))
+    return {k: float(x[i]) if k in DURATIONS else float(LOW[i] + x[i] * (HIGH[i] - LOW[i]))
             for i, k in enumerate(KEYS)}
 
 
 def unit_vector(p: dict) -> np.ndarray:
-    return np.array([p[k] if k.startswith("d") else (p[k] - LOW[i]) / (HIGH[i] - LOW[i]) for i, k in enumerate(KEYS)])
+    return np.array([p[k] if k in DURATIONS else (p[k] - LOW[i]) / (HIGH[i] - LOW[i]) for i, k in enumerate(KEYS)])
 
 
-def score(morphology, recipe: Recipe, p: dict, fitness: str) -> float:
+def score(morphology, recipe: Recipe, p: dict, fitness: str, give_up_below: float = -np.inf) -> float:
+    """The recipe's score (m). ``robust``: the worst over the four conditions, run cheapest
+    first (search step, mass x0.95, x1.05, then half step); once the worst so far is below
+    ``give_up_below`` the rest are skipped and that worst (an upper bound) is returned."""
     base = SimulationSettings.from_dict(settings_dict(p))
-    runs = conditions(base) if fitness == "robust" else conditions(base)[:1]
+    runs = conditions(base)
+    runs = [runs[0], runs[2], runs[3], runs[1]] if fitness == "robust" else runs[:1]
     genome = recipe.genome(p)
-    return min(robust_score(Simulator(morphology, s).run(genome)) for _, s in runs)
+    worst = np.inf
+    for _, settings in runs:
+        worst = min(worst, robust_score(Simulator(morphology, settings).run(genome)))
+        if worst < give_up_below:
+            break
+    return worst
 
 
 def main(argv=None) -> int:
@@ -121,8 +162,11 @@ def main(argv=None) -> int:
     parser.add_argument("--fitness", choices=("single", "robust"), default="single")
     parser.add_argument("--sigma0", type=float, default=0.2, help="CMA-ES step size (recipe values scaled to [0, 1])")
     parser.add_argument("--start", help="a previous output JSON to start from (default: random in the middle)")
+    parser.add_argument("--recipe", choices=sorted(RECIPES), default="all",
+                        help="all: every joint servoed (targets); hips: servo at the hips, activations elsewhere")
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
+    use_recipe(args.recipe)
 
     morphology = load_morphology(HUMAN)
     recipe = Recipe(morphology)
@@ -147,7 +191,7 @@ def main(argv=None) -> int:
         scores = []
         for x in xs:
             p = recipe_values(x)
-            s = score(morphology, recipe, p, args.fitness)
+            s = score(morphology, recipe, p, args.fitness, give_up_below=0.5 * best)
             scores.append(s)
             evaluations += 1
             if s > best:
