@@ -60,6 +60,7 @@ class ControllerSettings:
     trunk_reflex_gain_per_rad: float = 0.0       # hip level added per rad of trunk tilt (0 = the paper)
     trunk_reflex_gain_per_rad_s: float = 0.0     # hip level added per rad/s of trunk tilt rate
     swing_ends_at_heel_strike: bool = False      # foot-contact feedback: see HeelStrikeSchedule
+    trunk_reflex_target_rad: float = 0.0         # the tilt the reflex holds (negative = leaning forward)
     trunk_reflex_hips: str = "both"              # "both" hips, or "stance": only a hip whose foot is on the floor
     servo_gain_per_rad: float = 0.0              # > 0: genes are target joint angles (servo mode), see below
     servo_gain_per_rad_s: float = 0.0

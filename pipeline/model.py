@@ -79,8 +79,8 @@ class ModelSettings:
 # targets, rad), trunk reflex gain per rad, per rad/s, reflex weight at the right hip, at the
 # left hip, servo on (0/1), servo gain per rad, per rad/s, 6 channel coordinates, 6 channel
 # flexion signs, SIMBICON-like hips on (0/1), foot placement gain rad per m/s, servo at the
-# hips only (0/1)]
-CONTROLLER_LENGTH = 57
+# hips only (0/1), trunk reflex set point rad]
+CONTROLLER_LENGTH = 58
 
 # layout of the packed integer array (header then tables)
 _I_NSEG, _I_NCOORD, _I_NMUS, _I_NPATH, _I_NCONTACT, _I_NJOINT, _I_NFLOAT, _I_NDYN = range(8)
@@ -435,7 +435,7 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
     for c in (0, 3):
         gain = controller[35] * controller[37 + c // 3]
         rate_gain = controller[36] * controller[37 + c // 3]
-        levels[c] = levels[c] + gain * q[2] + rate_gain * qt[2]
+        levels[c] = levels[c] + gain * (q[2] - controller[57]) + rate_gain * qt[2]
         dlev_q[c, 2] += gain
         dlev_qt[c, 2] += rate_gain
     # levels stay in [−1, 1]; a clamped level does not move with the state
@@ -1139,12 +1139,13 @@ class BodyModel:
                        swing_hip_servo=(False, 0.0), servo_hips_only=False) -> None:
         """Write a schedule (5 durations s, (5, 6) signed levels), the trunk reflex (gain per
         rad, per rad/s) and the servo gains (per rad, per rad/s) where the force function reads
-        them. With a servo gain, ``levels`` are target joint angles (rad, see `servo_targets`);
+        them (``trunk_reflex`` may carry a third value: the tilt set point, rad). With a servo gain, ``levels`` are target joint angles (rad, see `servo_targets`);
         ``swing_hip_servo`` = (on, foot placement gain rad per m/s): the SIMBICON-like hips;
         ``servo_hips_only``: knees and ankles keep open-loop activations."""
         self.controller[0:5] = durations_s
         self.controller[5:35] = np.asarray(levels, dtype=float).ravel()
-        self.controller[35:37] = trunk_reflex
+        self.controller[35:37] = trunk_reflex[:2]
+        self.controller[57] = trunk_reflex[2] if len(trunk_reflex) > 2 else 0.0
         self.controller[37:39] = 1.0
         self.controller[39] = 1.0 if any(servo) else 0.0
         self.controller[40:42] = servo

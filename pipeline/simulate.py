@@ -243,7 +243,8 @@ class Simulator:
         hips_only = cs.servo_joints == "hips"
         self._levels = self.model.servo_targets(controller.levels, hips_only) if cs.servo else controller.levels
         self.model.set_controller(controller.durations_s, self._levels,
-                                  (cs.trunk_reflex_gain_per_rad, cs.trunk_reflex_gain_per_rad_s),
+                                  (cs.trunk_reflex_gain_per_rad, cs.trunk_reflex_gain_per_rad_s,
+                                   cs.trunk_reflex_target_rad),
                                   (cs.servo_gain_per_rad, cs.servo_gain_per_rad_s),
                                   (cs.servo_hips == "swing_world", cs.foot_placement_gain_rad_per_m_s), hips_only)
         self._controller = controller

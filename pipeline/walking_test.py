@@ -62,18 +62,30 @@ def robust_score(evaluation, past_limit_s: float = PAST_LIMIT_S) -> float:
     return evaluation.distance_m * (0.5 + 0.5 * upright)
 
 
-def make_robust_fitness(morphology_dir: str, settings: dict | None = None, past_limit_s: float = PAST_LIMIT_S):
+def make_robust_fitness(morphology_dir: str, settings: dict | None = None, past_limit_s: float = PAST_LIMIT_S,
+                        give_up_below_m: float | None = None):
     """Search factory (``pipeline.walking_test:make_robust_fitness``): the robust fitness is
     the worst `robust_score` over the walking test's four conditions, so a gait tuned to one
-    step or one body mass scores no better than its weakest condition. Costs 4 simulations."""
+    step or one body mass scores no better than its weakest condition. Costs 4 simulations
+    (the half step counts twice). With ``give_up_below_m`` the conditions run cheapest first
+    (search step, mass x0.95, x1.05, half step) and stop once the worst so far is below it:
+    a poor genome then scores that worst, an upper bound, at a fraction of the cost (still a
+    pure function of the genome)."""
     morphology = load_morphology(morphology_dir)
-    simulators = [Simulator(morphology, condition)
-                  for _, condition in conditions(SimulationSettings.from_dict(settings), past_limit_s)]
+    runs = conditions(SimulationSettings.from_dict(settings), past_limit_s)
+    if give_up_below_m is not None:
+        runs = [runs[0], runs[2], runs[3], runs[1]]
+    simulators = [Simulator(morphology, condition) for _, condition in runs]
     for simulator in simulators:
         simulator.run([0.0] * 35)  # warm up
 
     def robust_fitness(genome) -> float:
-        return min(robust_score(simulator.run(genome), past_limit_s) for simulator in simulators)
+        worst = float("inf")
+        for simulator in simulators:
+            worst = min(worst, robust_score(simulator.run(genome), past_limit_s))
+            if give_up_below_m is not None and worst < give_up_below_m:
+                break
+        return worst
 
     return robust_fitness
 

@@ -94,3 +94,21 @@ def test_stance_reflex_acts_only_at_a_hip_whose_foot_is_down():
     assert flags & RIGHT_FOOT_DOWN and not flags & LEFT_FOOT_DOWN
     with pytest.raises(ValueError, match="trunk_reflex_hips"):
         ControllerSettings(trunk_reflex_hips="swing")
+
+
+def test_trunk_reflex_set_point():
+    """trunk_reflex_target_rad: the reflex acts on the tilt's departure from the set point."""
+    from pipeline.model import BodyModel, ModelSettings
+    from pipeline.morphology import load_morphology
+
+    model = BodyModel(load_morphology(HUMAN), ModelSettings())
+    names = model.body.muscle_names
+    q = model.standing_q.copy()
+    q[2] = -0.06  # leaning forward by the set point: no reflex
+    model.set_controller([1.0] * 5, np.zeros((5, 6)), (2.0, 0.0, -0.06))
+    _, det, _ = model.forces(0.0, q, np.zeros(model.ncoord))
+    assert det[0, :len(names)].max() == 0.0
+    q[2] = -0.16  # 0.1 rad beyond it: hip extensors at 2.0 x 0.1
+    _, det, _ = model.forces(0.0, q, np.zeros(model.ncoord))
+    act = dict(zip(names, det[0, :len(names)]))
+    assert act["right_hip_extensor"] == pytest.approx(0.2) and act["left_hip_extensor"] == pytest.approx(0.2)

@@ -165,3 +165,22 @@ def test_cli_writes_summary_and_trajectory(tmp_path):
     # the distance is where the hip ended up
     assert summary["distance_m"] == pytest.approx(table["hat_x_m"].iloc[-1], abs=0.02)
     assert not list(out.glob("*.tmp"))
+
+
+def test_robust_fitness_give_up_is_an_upper_bound_and_exact_for_good_genomes():
+    """make_robust_fitness(give_up_below_m=...) skips conditions once a genome scores below
+    the threshold: never lower than the exact worst case, equal to it above the threshold."""
+    from pipeline.walking_test import make_robust_fitness
+
+    settings = {"energy_limit_J": 300.0, "time_limit_s": 5.0}
+    exact = make_robust_fitness(str(HUMAN_DIR), settings)
+    lazy = make_robust_fitness(str(HUMAN_DIR), settings, give_up_below_m=0.05)
+    never = make_robust_fitness(str(HUMAN_DIR), settings, give_up_below_m=-10.0)
+    bounded = 0
+    for seed in (1, 2, 3):
+        genome = _random_genome(seed) * 0.3
+        e, g = exact(genome), lazy(genome)
+        assert g >= e - 1e-12 and g < 0.05
+        bounded += g > e + 1e-9  # stopped early, before its worst condition
+        assert never(genome) == pytest.approx(e, abs=1e-12)  # every condition run: the exact worst
+    assert bounded >= 1
