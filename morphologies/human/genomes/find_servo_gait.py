@@ -153,6 +153,20 @@ def score(morphology, recipe: Recipe, p: dict, fitness: str, give_up_below: floa
     return worst
 
 
+def write_result(out: Path, recipe: Recipe, best_p: dict, best: float, evaluations: int, wall_s: float,
+                 args, argv) -> None:
+    """The output JSON: genome, the settings it needs, recipe values, provenance."""
+    data = {"genome": recipe.genome(best_p).tolist(), "fitness_m": best,
+            "settings": {"simulation": settings_dict(best_p)}, "recipe": best_p,
+            "provenance": {"command": "PYTHONPATH=. python morphologies/human/genomes/find_servo_gait.py "
+                                      + " ".join(argv), "seed": args.seed, "evaluations": evaluations,
+                           "fitness": args.fitness, "recipe_kind": args.recipe, "wall_time_s": round(wall_s, 1),
+                           "optimiser": f"CMA-ES (pycma), popsize 12, sigma0 {args.sigma0}, "
+                                        f"recipe scaled to [0, 1]^{len(KEYS)}"}}
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_json_atomic(out, data)
+
+
 def main(argv=None) -> int:
     import cma
 
@@ -183,7 +197,7 @@ def main(argv=None) -> int:
     identity = {k: v for k, v in vars(args).items() if k != "evaluations"}
     if checkpoint.exists():
         saved = pickle.loads(checkpoint.read_bytes())
-        if saved["identity"] == identity:
+        if {"recipe": "all", **saved["identity"]} == identity:  # (checkpoints from before --recipe)
             es, best, best_p, evaluations, spent = (saved[k] for k in ("es", "best", "best_p", "evaluations", "spent"))
             print(f"resumed from {checkpoint} at {evaluations} evaluations", flush=True)
     while evaluations < args.evaluations:
@@ -199,20 +213,16 @@ def main(argv=None) -> int:
                 print(f"{evaluations:6d} evaluations  best {best:.3f} m  ({time.perf_counter() - started:.0f} s)",
                       flush=True)
         es.tell(xs, [-s for s in scores])
-        tmp = checkpoint.with_suffix(".tmp")
+        tmp = checkpoint.with_name(checkpoint.name + ".tmp")
         tmp.write_bytes(pickle.dumps({"identity": identity, "es": es, "best": best, "best_p": best_p,
                                       "evaluations": evaluations, "spent": spent + time.perf_counter() - started}))
         tmp.replace(checkpoint)
+        # the best so far is always on disk (a stopped run's result is not lost)
+        write_result(Path(args.out), recipe, best_p, best, evaluations, spent + time.perf_counter() - started,
+                     args, argv if argv is not None else sys.argv[1:])
     wall = spent + time.perf_counter() - started
-    out = {"genome": recipe.genome(best_p).tolist(), "fitness_m": best, "settings": {"simulation": settings_dict(best_p)},
-           "recipe": best_p,
-           "provenance": {"command": "PYTHONPATH=. python morphologies/human/genomes/find_servo_gait.py "
-                                     + " ".join(argv if argv is not None else sys.argv[1:]),
-                          "seed": args.seed, "evaluations": evaluations, "fitness": args.fitness,
-                          "wall_time_s": round(wall, 1), "optimiser": "CMA-ES (pycma), popsize 12, "
-                                                                      f"sigma0 {args.sigma0}, recipe in [0, 1]^{len(KEYS)}"}}
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    write_json_atomic(Path(args.out), out)
+    write_result(Path(args.out), recipe, best_p, best, evaluations, wall, args,
+                 argv if argv is not None else sys.argv[1:])
     print(f"best {best:.3f} m after {evaluations} evaluations, {wall:.0f} s: {args.out}")
     return 0
 
