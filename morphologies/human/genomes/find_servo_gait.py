@@ -58,7 +58,10 @@ RANGES_HIPS = dict(d1=(0, 1), d2=(0, 1), d3=(0, 1), d4=(0, 1), d5=(0, 1), sw_h=(
                    land_h=(0, 50), k0=(0, 0.3), a0=(-0.2, 0.4), push_a=(0, 0.8), swk=(0, 0.6), ankle_up=(0, 0.5),
                    stk=(0, 0.3), sta=(-0.2, 0.6), swk2=(-0.4, 0.4), sta2=(-0.2, 0.8), land_k=(0, 0.5),
                    kp=(1, 10), kd=(0.05, 1.0), tg=(0, 8), tr=(0, 1.5), cv=(0, 0.6))
-RECIPES = {"all": RANGES, "hips": RANGES_HIPS}
+# --recipe heel_toe: as "all", with human-like stance: knee within 15 deg of straight, ankle
+# between 10 deg dorsiflexion and 15 deg plantarflexion until push-off, a straighter reach
+RANGES_HEEL_TOE = {**RANGES, "st_k": (0, 15), "st_a": (-10, 15), "land_k": (0, 10), "sw_k": (20, 70)}
+RECIPES = {"all": RANGES, "hips": RANGES_HIPS, "heel_toe": RANGES_HEEL_TOE}
 DURATIONS = ("d1", "d2", "d3", "d4", "d5")  # bounded-duration genes, searched as they are
 KEYS = list(RANGES)
 LOW = np.array([RANGES[k][0] for k in KEYS], dtype=float)
@@ -177,7 +180,8 @@ def main(argv=None) -> int:
     parser.add_argument("--sigma0", type=float, default=0.2, help="CMA-ES step size (recipe values scaled to [0, 1])")
     parser.add_argument("--start", help="a previous output JSON to start from (default: random in the middle)")
     parser.add_argument("--recipe", choices=sorted(RECIPES), default="all",
-                        help="all: every joint servoed (targets); hips: servo at the hips, activations elsewhere")
+                        help="all: every joint servoed (targets); heel_toe: the same with human-like stance "
+                             "ranges; hips: servo at the hips, activations elsewhere")
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
     use_recipe(args.recipe)
