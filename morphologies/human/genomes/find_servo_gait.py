@@ -203,6 +203,8 @@ def main(argv=None) -> int:
         saved = pickle.loads(checkpoint.read_bytes())
         if {"recipe": "all", **saved["identity"]} == identity:  # (checkpoints from before --recipe)
             es, best, best_p, evaluations, spent = (saved[k] for k in ("es", "best", "best_p", "evaluations", "spent"))
+            if "numpy_random_state" in saved:  # pycma samples from numpy's global generator
+                np.random.set_state(saved["numpy_random_state"])
             print(f"resumed from {checkpoint} at {evaluations} evaluations", flush=True)
     while evaluations < args.evaluations:
         xs = es.ask()
@@ -219,7 +221,8 @@ def main(argv=None) -> int:
         es.tell(xs, [-s for s in scores])
         tmp = checkpoint.with_name(checkpoint.name + ".tmp")
         tmp.write_bytes(pickle.dumps({"identity": identity, "es": es, "best": best, "best_p": best_p,
-                                      "evaluations": evaluations, "spent": spent + time.perf_counter() - started}))
+                                      "evaluations": evaluations, "spent": spent + time.perf_counter() - started,
+                                      "numpy_random_state": np.random.get_state()}))
         tmp.replace(checkpoint)
         # the best so far is always on disk (a stopped run's result is not lost)
         write_result(Path(args.out), recipe, best_p, best, evaluations, spent + time.perf_counter() - started,
