@@ -401,8 +401,12 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
     # joint angles θ* (rad, coordinate sense) and each channel's level is
     # s (kp (θ* − θ) − kd θ̇), s = +1 if flexion turns that joint's coordinate positive
     # (controller[40:42] = kp per rad, kd per rad/s; [42:48] coordinate, [48:54] s per channel)
-    dlev_q = np.zeros((6, ncoord))   # ∂level/∂q, ∂level/∂q̇ of each channel while unclamped
-    dlev_qt = np.zeros((6, ncoord))
+    # feedback (servo or reflex) makes the levels depend on the state; without it (the paper)
+    # none of the work below is done
+    feedback = controller[39] != 0.0 or controller[35] != 0.0 or controller[36] != 0.0
+    nfb = 6 if feedback else 1
+    dlev_q = np.zeros((nfb, ncoord))   # ∂level/∂q, ∂level/∂q̇ of each channel while unclamped
+    dlev_qt = np.zeros((nfb, ncoord))
     # With controller[54] = 1 (SIMBICON-like hips, Yin et al. 2007) a hip servo acts only while
     # its foot is off the floor (weight 1 − controller[37 + side]), on the thigh's angle to the
     # vertical (q[2] + θ), its target moved by controller[55] rad per m/s of forward hip speed
@@ -433,13 +437,15 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
     # hip extensors; controller[37:39] weigh it at the right and left hip (1, 1 unless the
     # simulator sets them from foot contact each step: the stance-hip option)
     for c in (0, 3):
+        if not feedback:
+            break
         gain = controller[35] * controller[37 + c // 3]
         rate_gain = controller[36] * controller[37 + c // 3]
         levels[c] = levels[c] + gain * (q[2] - controller[57]) + rate_gain * qt[2]
         dlev_q[c, 2] += gain
         dlev_qt[c, 2] += rate_gain
     # levels stay in [−1, 1]; a clamped level does not move with the state
-    for c in range(6):
+    for c in range(6 if feedback else 0):
         if levels[c] > 1.0 or levels[c] < -1.0:
             levels[c] = 1.0 if levels[c] > 1.0 else -1.0
             dlev_q[c, :] = 0.0
@@ -546,7 +552,7 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
             # activation = sign · level(q, q̇) while unclamped: T and P are linear in it
             ch = muscle_channel[m]
             da = muscle_sign[m] / activation
-            for c in range(n1):
+            for c in range(n1 if feedback else 0):
                 gq = dlev_q[ch, c]
                 gv = dlev_qt[ch, c]
                 if gq == 0.0 and gv == 0.0:
