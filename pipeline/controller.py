@@ -68,6 +68,11 @@ class ControllerSettings:
     servo_joints: str = "all"                    # "all", or "hips": knees and ankles keep open-loop activations
     foot_placement_gain_rad_per_m_s: float = 0.0  # swing_world: thigh target + this x forward hip speed
 
+    @property
+    def servo(self) -> bool:
+        """True in servo mode (the genes are target joint angles)."""
+        return self.servo_gain_per_rad > 0 or self.servo_gain_per_rad_s > 0
+
     def __post_init__(self):
         if self.duration_mode not in ("literal", "bounded"):
             raise ValueError(f"duration_mode: expected 'literal' or 'bounded', found {self.duration_mode!r}")
@@ -91,13 +96,6 @@ class ControllerSettings:
         if not 0 < self.duration_min_s < self.duration_max_s:
             raise ValueError("duration_min_s, duration_max_s: expected 0 < min < max, found "
                              f"{self.duration_min_s}, {self.duration_max_s}")
-
-
-def _servo(self) -> bool:
-    return self.servo_gain_per_rad > 0 or self.servo_gain_per_rad_s > 0
-
-
-ControllerSettings.servo = property(_servo, doc="True in servo mode (genes are target joint angles).")
 
 
 def check_genome(values, where: str = "genome") -> np.ndarray:

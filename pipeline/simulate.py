@@ -327,8 +327,8 @@ class Simulator:
         ncon = len(body.contact_names)
         states = samples.get("state") or [None] * len(samples["time_s"])
         # the controller array the solver held over each sample's step (feedback and servo
-        # targets included); older samples without it are rebuilt from the schedule
-        held = samples.get("controller")
+        # targets included)
+        held = samples["controller"]
         for i, (t, q, qt, recorded) in enumerate(zip(samples["time_s"], samples["q"], samples["qt"], states)):
             row = {"time_s": t}
             state, swapped = recorded if recorded is not None else controller.state_at(t)
@@ -342,11 +342,7 @@ class Simulator:
                 row[f"{name}_x_m"], row[f"{name}_y_m"] = p
             com = model.centre_of_mass(q)
             row["com_x_m"], row["com_y_m"] = com
-            if held is not None:
-                model.controller[:] = held[i]
-            elif recorded is not None:  # foot-contact feedback: the levels the solver held
-                model.controller[0] = 1e30
-                model.controller[5:11] = swapped_levels(controller.levels, state - 1, swapped)
+            model.controller[:] = held[i]
             _, det, power = model.forces(t, q, qt)
             for m, name in enumerate(body.muscle_names):
                 row[f"{name}_activation"] = det[0, m]

@@ -22,16 +22,18 @@ PAST_LIMIT_S = 2.0
 MASS_CHANGE = 0.05
 
 
-def conditions(settings: SimulationSettings, past_limit_s: float = PAST_LIMIT_S):
-    """(label, settings) of the four runs; the first is the reference."""
+def conditions(settings: SimulationSettings, past_limit_s: float = PAST_LIMIT_S, cheapest_first: bool = False):
+    """(label, settings) of the four runs; the first is the reference. ``cheapest_first``:
+    the half step (twice the steps) last."""
     base = replace(settings, run_past_limit_s=past_limit_s)
     mass = settings.model.mass_scale
-    return [
+    runs = [
         ("search step", base),
         ("half step", replace(base, step_s=settings.step_s / 2)),
         (f"mass x{1 - MASS_CHANGE:.2f}", replace(base, model=replace(settings.model, mass_scale=mass * (1 - MASS_CHANGE)))),
         (f"mass x{1 + MASS_CHANGE:.2f}", replace(base, model=replace(settings.model, mass_scale=mass * (1 + MASS_CHANGE)))),
     ]
+    return [runs[0], runs[2], runs[3], runs[1]] if cheapest_first else runs
 
 
 def walking_test(morphology, genome, settings: SimulationSettings = SimulationSettings(),
@@ -72,9 +74,7 @@ def make_robust_fitness(morphology_dir: str, settings: dict | None = None, past_
     a poor genome then scores that worst, an upper bound, at a fraction of the cost (still a
     pure function of the genome)."""
     morphology = load_morphology(morphology_dir)
-    runs = conditions(SimulationSettings.from_dict(settings), past_limit_s)
-    if give_up_below_m is not None:
-        runs = [runs[0], runs[2], runs[3], runs[1]]
+    runs = conditions(SimulationSettings.from_dict(settings), past_limit_s, cheapest_first=give_up_below_m is not None)
     simulators = [Simulator(morphology, condition) for _, condition in runs]
     for simulator in simulators:
         simulator.run([0.0] * 35)  # warm up

@@ -196,6 +196,16 @@ def central_differences(model, t, q, qt, h=1e-6):
     return dq, dv
 
 
+def assert_analytic_jacobian(model, t, q, qt):
+    """The analytic ∂f/∂q, ∂f/∂q̇ equal central differences entry-wise, relative to each row's
+    scale (rows mix N, N m and W)."""
+    _, jq, jv = model.derivatives(t, q, qt)
+    nq, nv = central_differences(model, t, q, qt)
+    for got, want in ((jq, nq), (jv, nv)):
+        scale = np.abs(want).max(axis=1, keepdims=True) + 1e-3
+        np.testing.assert_array_less(np.abs(got - want) / scale, 1e-5)
+
+
 @pytest.mark.parametrize("airborne", [False, True])
 def test_analytic_jacobian_matches_central_differences(human, airborne):
     go = build(human, "generic_ode2")
@@ -208,13 +218,7 @@ def test_analytic_jacobian_matches_central_differences(human, airborne):
         if trial % 2:
             q[3] = 2.3   # right hip past its flexion limit
             q[7] = -1.2  # left knee past its extension limit... or inside: either way a branch
-        t = rng.uniform(0.0, 1.0)
-        _, jq, jv = go.derivatives(t, q, qt)
-        nq, nv = central_differences(go, t, q, qt)
-        # entry-wise, relative to each row's scale (rows mix N, N m and W)
-        for got, want in ((jq, nq), (jv, nv)):
-            scale = np.abs(want).max(axis=1, keepdims=True) + 1e-3
-            np.testing.assert_array_less(np.abs(got - want) / scale, 1e-5)
+        assert_analytic_jacobian(go, rng.uniform(0.0, 1.0), q, qt)
 
 
 def test_jacobian_user_function_sign_and_factors(human):
@@ -373,12 +377,7 @@ def test_servo_mode_jacobian_matches_central_differences(human, hips):
                           hips == "hips_only")
         go.controller[37:39] = [(1.0, 0.0), (0.0, 1.0), (0.0, 0.0), (1.0, 1.0)][trial]
         q, qt = random_state(rng, go, airborne=trial % 2 == 1, speed=0.5)
-        t = rng.uniform(0.0, 1.0)
-        _, jq, jv = go.derivatives(t, q, qt)
-        nq, nv = central_differences(go, t, q, qt)
-        for got, want in ((jq, nq), (jv, nv)):
-            scale = np.abs(want).max(axis=1, keepdims=True) + 1e-3
-            np.testing.assert_array_less(np.abs(got - want) / scale, 1e-5)
+        assert_analytic_jacobian(go, rng.uniform(0.0, 1.0), q, qt)
 
 
 def test_servo_holds_a_joint_at_its_target(human):

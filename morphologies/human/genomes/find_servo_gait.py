@@ -145,8 +145,7 @@ def score(morphology, recipe: Recipe, p: dict, fitness: str, give_up_below: floa
     first (search step, mass x0.95, x1.05, then half step); once the worst so far is below
     ``give_up_below`` the rest are skipped and that worst (an upper bound) is returned."""
     base = SimulationSettings.from_dict(settings_dict(p))
-    runs = conditions(base)
-    runs = [runs[0], runs[2], runs[3], runs[1]] if fitness == "robust" else runs[:1]
+    runs = conditions(base, cheapest_first=True) if fitness == "robust" else conditions(base)[:1]
     genome = recipe.genome(p)
     worst = np.inf
     for _, settings in runs:
