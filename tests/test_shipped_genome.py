@@ -19,9 +19,10 @@ def test_shipped_best_human_genome_passes_the_walking_test():
     assert min(distances) > 9.0  # and close to it in every condition
 
 
-def test_shipped_best_human_genome_costs_within_25_percent_of_experiment(tmp_path):
-    """Issue 4: steady-state cost of transport within 25 % of 230 J/m and speed >= 0.7 m/s,
-    measured the way the reports measure it (simulate, then analyse)."""
+def test_shipped_best_human_genome_passes_the_cost_gate(tmp_path):
+    """Steady-state cost of transport within the reports' gate tolerance (15 %) of 230 J/m
+    (issue 4 asked for 25 %) and speed >= 0.7 m/s, measured the way the reports measure it
+    (simulate, then analyse)."""
     import subprocess
     import sys
 
@@ -36,6 +37,6 @@ def test_shipped_best_human_genome_costs_within_25_percent_of_experiment(tmp_pat
     subprocess.run([sys.executable, "-m", "pipeline", "simulate", str(GENOMES.parent), str(path), "--out", str(run),
                     "--settings", str(settings_file)], check=True, cwd=GENOMES.parents[2])
     metrics, _ = analyse_result(run, animation=False)
-    assert abs(metrics.cost_of_transport_J_per_m / 230.0 - 1.0) <= 0.25, metrics.cost_of_transport_J_per_m
+    assert abs(metrics.cost_of_transport_J_per_m / 230.0 - 1.0) <= 0.15, metrics.cost_of_transport_J_per_m
     assert metrics.speed_m_per_s >= 0.7, metrics.speed_m_per_s
     assert metrics.locomotion == "walk"
