@@ -19,9 +19,12 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from pipeline.optimise.evaluate import Evaluator, EvaluatorSpec  # noqa: E402
 from pipeline.optimise.screen import run_screen, screen_genomes  # noqa: E402
+
+from machine import CpuSteal  # noqa: E402  (bench/machine.py)
 
 BUSY = "pipeline.optimise.objectives:make_busy"
 
@@ -44,11 +47,11 @@ def main(argv=None) -> int:
     genomes = screen_genomes(args.seed, 0, args.n)
     print(f"factory {spec.factory} {extra or ''} settings {args.settings}; {args.n} genomes; "
           f"{os.cpu_count()} CPUs", flush=True)
-    print(f"{'workers':>7} {'start s':>8} {'eval/s':>8} {'screen/s':>9} {'speed-up':>8}  best m")
+    print(f"{'workers':>7} {'start s':>8} {'eval/s':>8} {'screen/s':>9} {'speed-up':>8} {'steal':>6}  best m")
     base = None
     for workers in (int(w) for w in args.workers.split(",")):
         t0 = time.perf_counter()
-        with Evaluator(spec, workers) as evaluate:
+        with Evaluator(spec, workers) as evaluate, CpuSteal() as steal:
             evaluate(genomes[:workers])  # make sure every worker has built its model
             start_s = time.perf_counter() - t0
             t1 = time.perf_counter()
@@ -58,7 +61,8 @@ def main(argv=None) -> int:
             screen = run_screen(evaluate, args.seed + 1, 0, args.n, keep=10, progress=False)
             screen_rate = args.n / (time.perf_counter() - t2)
         base = base or rate
-        print(f"{workers:>7} {start_s:>8.2f} {rate:>8.1f} {screen_rate:>9.1f} {rate / base:>8.2f}  "
+        stolen = "?" if steal.fraction is None else f"{100 * steal.fraction:.0f} %"
+        print(f"{workers:>7} {start_s:>8.2f} {rate:>8.1f} {screen_rate:>9.1f} {rate / base:>8.2f} {stolen:>6}  "
               f"{max(fitness.max(), screen.fitness_m[0]):.3f}", flush=True)
     return 0
 
