@@ -70,7 +70,7 @@ class SimulationSettings:
     run_past_limit_s: float = 0.0
     fall_hip_fraction: float = 0.5
     output_rate_Hz: float = 100.0
-    newton_relative_tolerance: float = 1e-5
+    newton_relative_tolerance: float = 1e-3  # chosen by the step-accuracy test, see bench/RESULTS.md (session 3)
     newton_jacobian_every_step: bool = True   # renew the Newton matrix each step (cheap with the compiled Jacobian)
     spectral_radius: float = 0.8
     model: ModelSettings = field(default_factory=ModelSettings)
@@ -372,11 +372,19 @@ def genome_settings(path) -> dict:
     return dict(found or {})
 
 
+def resolved_settings(settings: dict | None) -> dict:
+    """Every simulation setting, defaults included, as a plain dict (for checkpoint identities)."""
+    return SimulationSettings.from_dict(settings).as_dict()
+
+
 def make_fitness(morphology_dir: str, settings: dict | None = None):
     """Factory for search workers: build the model once, return ``genome -> Evaluation``."""
     simulator = Simulator(morphology_dir, SimulationSettings.from_dict(settings))
     simulator.run(np.zeros(35))  # warm up (compiles and caches the solver path)
     return simulator.run
+
+
+make_fitness.resolved_settings = resolved_settings
 
 
 # ---------------------------------------------------------------------------------------

@@ -16,7 +16,8 @@ from pathlib import Path
 from pipeline.controller import load_genome
 from pipeline.gait import RobustnessCondition, RobustnessResult
 from pipeline.morphology import load_morphology
-from pipeline.simulate import SimulationSettings, Simulator, add_settings_arguments, write_json_atomic
+from pipeline.simulate import (SimulationSettings, Simulator, add_settings_arguments, resolved_settings,
+                               write_json_atomic)
 
 PAST_LIMIT_S = 2.0
 MASS_CHANGE = 0.05
@@ -113,3 +114,6 @@ def register_cli(subparsers) -> None:
     p.add_argument("--out", required=True, help="robustness.json to write")
     add_settings_arguments(p)
     p.set_defaults(func=walking_test_command)
+
+
+make_robust_fitness.resolved_settings = resolved_settings

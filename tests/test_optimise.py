@@ -351,3 +351,20 @@ def test_morphology_hash_ignores_shipped_genomes_but_not_the_tables(tmp_path):
     table = folder / "segments.csv"
     table.write_text(table.read_text().replace("39.00", "39.01"))
     assert hash_folder(folder) != before
+
+
+def test_simulator_identity_writes_out_default_settings():
+    """A checkpoint's identity holds every simulation setting, defaults included: a run saved
+    before a default changed is refused on resume instead of continuing with other physics."""
+    from pipeline.optimise.evaluate import EvaluatorSpec
+    from pipeline.simulate import SimulationSettings
+
+    default = SimulationSettings().newton_relative_tolerance
+    human = str(Path(__file__).resolve().parents[1] / "morphologies" / "human")
+
+    def identity(settings):
+        return EvaluatorSpec("pipeline.simulate:make_fitness", {"morphology_dir": human, "settings": settings}).identity()
+
+    assert identity({}) == identity({"newton_relative_tolerance": default})
+    assert identity({}) != identity({"newton_relative_tolerance": default * 10})
+    assert identity({})["kwargs"]["settings"]["model"]["contact_stiffness_N_per_m"] > 0

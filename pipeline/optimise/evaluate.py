@@ -55,13 +55,19 @@ class EvaluatorSpec:
     def identity(self) -> dict:
         """What determines the fitness values: the factory, its kwargs, and the morphology's
         content (``morphology_dir`` is replaced by the SHA-256 of its files, so a moved copy
-        of the same folder is the same morphology)."""
+        of the same folder is the same morphology). A factory with a ``resolved_settings``
+        attribute (the simulator's) has its ``settings`` written out in full, defaults
+        included, so a checkpoint made before a default changed is refused, not continued
+        with other physics."""
         from pipeline.optimise.checkpoint import hash_folder
 
         kwargs = dict(self.kwargs)
         out = {"factory": self.factory}
         if kwargs.get("morphology_dir") is not None:
             out["morphology_sha256"] = hash_folder(kwargs.pop("morphology_dir"))
+        resolve = getattr(resolve_factory(self.factory), "resolved_settings", None)
+        if resolve is not None and "settings" in kwargs:
+            kwargs["settings"] = resolve(kwargs["settings"])
         out["kwargs"] = kwargs
         return out
 
