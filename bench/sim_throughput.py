@@ -2,7 +2,7 @@
 
     python bench/sim_throughput.py [--random 200] [--step 0.002] [--reference-step 0.001]
         [--formulation both|kinematic_tree|generic_ode2] [--newton modified|per-step|full]
-        [--rel-tol 1e-5] [--sweep] [--sweep-random 24]
+        [--rel-tol 1e-3] [--sweep] [--sweep-random 24]
 
 (a) standing: a low co-activation genome that holds the standing pose (or falls slowly);
 (b) the real GA workload: a mix of random genomes (seeded), each run to a fall, the energy
@@ -58,7 +58,7 @@ class Config:
     formulation: str
     step_s: float
     newton: str = "modified"
-    rel_tol: float = 1e-5
+    rel_tol: float = SimulationSettings().newton_relative_tolerance
     spectral_radius: float = 0.8
     contractivity: float = 0.5
     energy_limit_J: float = 5000.0
