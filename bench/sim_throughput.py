@@ -10,7 +10,9 @@
     formulations the genomes are run alternately (A, B, A, B, ...) so that other load on the
     machine hits both alike;
 (c) accuracy: fitness of fixed genomes (the shipped human genomes, if present) at the search
-    step against a reference step (1 ms) with the same solver settings;
+    step against a converged reference: 1 ms step, Newton relative tolerance 1e-7 (a reference
+    at the search tolerance is itself off by up to 0.7 % at 1e-3); "walks" marks the genomes
+    that reach the energy limit at both (falls are chaotic at any step);
 (d) with --sweep: Newton settings for the generic_ode2 formulation (modified Newton with the
     Jacobian kept across steps, renewed every step, or full Newton; relative tolerances;
     spectral radius), each with its cost and its fitness error against the 1 ms reference on
@@ -188,19 +190,22 @@ def main() -> None:
         print("(c) no shipped genomes in morphologies/human/genomes: skipped")
     else:
         print(f"(c) fitness at {args.step * 1e3:g} ms against the {args.reference_step * 1e3:g} ms reference:")
-        worst = 0.0
+        worst = worst_walk = 0.0
         for c in configs:
             for path in fixed:
                 genome = load_genome(path)
                 recorded = genome_settings(path)  # each genome runs with its own controller options
                 energy = recorded.get("energy_limit_J")
                 a = c.simulator(recorded).run(genome)
-                b = replace(c, step_s=args.reference_step).simulator(recorded).run(genome)
+                b = replace(c, step_s=args.reference_step, rel_tol=1e-7).simulator(recorded).run(genome)
                 error = abs(a.distance_m - b.distance_m) / max(abs(b.distance_m), 1e-9)
+                walks = a.stop_reason == b.stop_reason == "energy_limit"
                 worst = max(worst, error)
+                worst_walk = max(worst_walk, error) if walks else worst_walk
                 print(f"    {c.formulation} {path.name}: {a.distance_m:.3f} m ({a.stop_reason}) vs {b.distance_m:.3f} m "
-                      f"({b.stop_reason}): {100 * error:.2f} %" + (f" [genome's own limit {energy} J]" if energy else ""))
-        print(f"    worst relative difference {100 * worst:.2f} %")
+                      f"({b.stop_reason}): {100 * error:.2f} %" + (" walks" if walks else "")
+                      + (f" [genome's own limit {energy} J]" if energy else ""))
+        print(f"    worst relative difference {100 * worst:.2f} %; of the genomes that walk {100 * worst_walk:.2f} %")
 
     if args.sweep:
         sweep(args)
