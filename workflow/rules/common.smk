@@ -126,6 +126,7 @@ except (TypeError, ValueError) as exc:
     raise WorkflowError(f"simulation: expected SimulationSettings fields, found {SIMULATION!r}: {exc}")
 SIMULATION.pop("energy_limit_J", None)
 STEP_S = SimulationSettings.from_dict(SIMULATION).step_s
+RESOLVED_SIMULATION = SimulationSettings.from_dict(SIMULATION).as_dict()  # code defaults included
 
 
 def settings_files():
@@ -234,9 +235,11 @@ def _file_digest(digest, path):
 def checkpoint_path(wildcards):
     """The GA checkpoint: outside the declared outputs (Snakemake deletes a failed job's
     outputs; the checkpoint must survive a kill), keyed on everything the checkpoint's
-    identity holds so a changed setting starts afresh instead of being refused."""
-    digest = hashlib.sha256(json.dumps([settings_contents()["search"], evolve_seed(wildcards), population(wildcards),
-                                        energy_limit(wildcards), SCREEN, wildcards.run], sort_keys=True).encode())
+    identity holds so a changed setting starts afresh instead of being refused (the simulation
+    settings resolved with the code's defaults: a changed default is a changed setting)."""
+    digest = hashlib.sha256(json.dumps([settings_contents()["search"], RESOLVED_SIMULATION, evolve_seed(wildcards),
+                                        population(wildcards), energy_limit(wildcards), SCREEN, wildcards.run],
+                                       sort_keys=True).encode())
     for path in sorted((MORPHOLOGIES / wildcards.species).glob("*")):
         if path.is_file():
             _file_digest(digest, path)
@@ -245,8 +248,8 @@ def checkpoint_path(wildcards):
 
 
 def screen_checkpoint_path(wildcards):
-    digest = hashlib.sha256(json.dumps([settings_contents()["screen"], screen_seed(wildcards), SCREEN,
-                                        SEARCH["energy_limit_J"]["screened"]], sort_keys=True).encode())
+    digest = hashlib.sha256(json.dumps([settings_contents()["screen"], RESOLVED_SIMULATION, screen_seed(wildcards),
+                                        SCREEN, SEARCH["energy_limit_J"]["screened"]], sort_keys=True).encode())
     for path in sorted((MORPHOLOGIES / wildcards.species).glob("*")):
         if path.is_file():
             _file_digest(digest, path)
