@@ -17,9 +17,9 @@ so the figures are the floor that no compiled force code can go below inside Exu
   matrix and gravity forces in C++) with the force user function switched off: the floor
   of the other formulation, falling freely under gravity.
 
-Each configuration runs ``--seconds`` of simulated time at ``--step`` with the solver settings
-of `pipeline.simulate` (generalised-α, ρ∞ 0.8, Newton matrix renewed every step, dense
-solver). Figures: microseconds per step (CPU time of this process, which does not count time
+Each configuration runs ``--seconds`` of simulated time at ``--step`` with the simulator's own
+solver settings (`pipeline.simulate.solver_settings` at the default `SimulationSettings`:
+generalised-α, ρ∞ 0.8, Newton matrix renewed every step, dense solver). Figures: microseconds per step (CPU time of this process, which does not count time
 the hypervisor gives to other guests) and simulated seconds per CPU second, the best of
 ``--repeats``. Also the Newton iterations per step and Python calls per step.
 
@@ -38,6 +38,8 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+
+from pipeline.simulate import SimulationSettings, solver_settings  # noqa: E402
 
 N = 10  # coordinates of the human model (HAT x, y, angle, 6 joints, energy)
 
@@ -98,25 +100,6 @@ def build_tree():
     return model.exu, model.mbs, {}, list(model.standing_q)
 
 
-def settings(exu, seconds: float, step: float):
-    sim = exu.SimulationSettings()
-    steps = int(round(seconds / step))
-    sim.timeIntegration.numberOfSteps = steps
-    sim.timeIntegration.endTime = steps * step
-    sim.timeIntegration.verboseMode = 0
-    sim.timeIntegration.newton.relativeTolerance = 1e-5
-    sim.timeIntegration.newton.absoluteTolerance = 1e-6
-    sim.timeIntegration.generalizedAlpha.spectralRadius = 0.8
-    sim.timeIntegration.newton.numericalDifferentiation.forODE2 = False
-    sim.timeIntegration.newton.modifiedNewtonJacUpdatePerStep = True
-    sim.solution.file.write = False
-    sim.solution.sensors.active = False
-    sim.show.globalTimers = False
-    sim.show.computationTime = False
-    sim.linearSolver.solverType = exu.LinearSolverType.EXUdense
-    return sim, steps
-
-
 def measure(force_jac: bool, mass: bool, pre_step: bool, seconds: float, step: float, repeats: int,
             tree: bool = False):
     if tree:
@@ -124,7 +107,8 @@ def measure(force_jac: bool, mass: bool, pre_step: bool, seconds: float, step: f
     else:
         exu, mbs, counts = build(force_jac, mass, pre_step)
         q0 = [0.01] * N
-    sim, steps = settings(exu, seconds, step)
+    sim = solver_settings(exu, SimulationSettings(step_s=step, time_limit_s=seconds))
+    steps = sim.timeIntegration.numberOfSteps
     best = np.inf
     iterations = 0.0
     for _ in range(repeats):

@@ -111,6 +111,28 @@ class Evaluation:
         return asdict(self)
 
 
+def solver_settings(exu, settings: SimulationSettings):
+    """Exudyn's simulation settings for one run of ``settings``: ``time_limit_s`` in steps of
+    ``step_s``, implicit generalised-α, dense solver, no output files."""
+    s = settings
+    sim = exu.SimulationSettings()
+    steps = int(round(s.time_limit_s / s.step_s))
+    sim.timeIntegration.numberOfSteps = steps
+    sim.timeIntegration.endTime = steps * s.step_s
+    sim.timeIntegration.verboseMode = 0
+    sim.timeIntegration.newton.relativeTolerance = s.newton_relative_tolerance
+    sim.timeIntegration.newton.absoluteTolerance = 1e-6
+    sim.timeIntegration.generalizedAlpha.spectralRadius = s.spectral_radius
+    sim.timeIntegration.newton.numericalDifferentiation.forODE2 = False
+    sim.timeIntegration.newton.modifiedNewtonJacUpdatePerStep = s.newton_jacobian_every_step
+    sim.solution.file.write = False
+    sim.solution.sensors.active = False
+    sim.show.globalTimers = False
+    sim.show.computationTime = False
+    sim.linearSolver.solverType = exu.LinearSolverType.EXUdense
+    return sim
+
+
 class Simulator:
     """One morphology's model, built once; `run` evaluates genomes one after another."""
 
@@ -143,31 +165,11 @@ class Simulator:
                             len(self._knee_points), len(feet["right"]),
                             settings.fall_hip_fraction * self.standing_hip_height_m, self.standing_hip_height_m,
                             np.zeros((len(self._watch_segments), 2)))
-        self._sim = self._solver_settings()
+        self._sim = solver_settings(self.exu, self.settings)
         self._recording = None
         self.mbs = self.model.mbs
         self.mbs.SetPreStepUserFunction(self._pre_step)
         self._state = None
-
-    def _solver_settings(self):
-        exu = self.exu
-        s = self.settings
-        sim = exu.SimulationSettings()
-        steps = int(round(s.time_limit_s / s.step_s))
-        sim.timeIntegration.numberOfSteps = steps
-        sim.timeIntegration.endTime = steps * s.step_s
-        sim.timeIntegration.verboseMode = 0
-        sim.timeIntegration.newton.relativeTolerance = s.newton_relative_tolerance
-        sim.timeIntegration.newton.absoluteTolerance = 1e-6
-        sim.timeIntegration.generalizedAlpha.spectralRadius = s.spectral_radius
-        sim.timeIntegration.newton.numericalDifferentiation.forODE2 = False
-        sim.timeIntegration.newton.modifiedNewtonJacUpdatePerStep = s.newton_jacobian_every_step
-        sim.solution.file.write = False
-        sim.solution.sensors.active = False
-        sim.show.globalTimers = False
-        sim.show.computationTime = False
-        sim.linearSolver.solverType = exu.LinearSolverType.EXUdense
-        return sim
 
     # --- the per-step check (the only Python run each step)
 

@@ -131,7 +131,7 @@ class Kinematics:
 
 
 def solver_settings(end_s, step_s=0.002, spectral_radius=0.8):
-    """Exudyn settings as the Simulator uses them (see Simulator._solver_settings)."""
+    """Exudyn settings as the Simulator uses them (see pipeline.simulate.solver_settings)."""
     import exudyn as exu
 
     sim = exu.SimulationSettings()

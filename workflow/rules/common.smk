@@ -125,8 +125,8 @@ try:
 except (TypeError, ValueError) as exc:
     raise WorkflowError(f"simulation: expected SimulationSettings fields, found {SIMULATION!r}: {exc}")
 SIMULATION.pop("energy_limit_J", None)
-STEP_S = SimulationSettings.from_dict(SIMULATION).step_s
 RESOLVED_SIMULATION = SimulationSettings.from_dict(SIMULATION).as_dict()  # code defaults included
+STEP_S = RESOLVED_SIMULATION["step_s"]
 
 
 def settings_files():

@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
-import os
 import subprocess
 import sys
 import tempfile
@@ -30,6 +29,7 @@ import yaml  # noqa: E402
 
 from pipeline.analyse import analyse_result  # noqa: E402
 from pipeline.controller import load_genome  # noqa: E402
+from pipeline.optimise.checkpoint import atomic_write_text  # noqa: E402
 from pipeline.simulate import SimulationSettings, genome_settings  # noqa: E402
 from pipeline.walking_test import walking_test  # noqa: E402
 
@@ -95,9 +95,7 @@ def main() -> int:
     out = {"genome": [float(g) for g in genome], "fitness_m": candidate.get("fitness_m"),
            "robust_fitness_m": min(c["distance_m"] for c in conditions),
            "settings": candidate["settings"], "recipe": candidate.get("recipe"), "provenance": provenance}
-    tmp = args.out.with_name(args.out.name + ".tmp")
-    tmp.write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
-    os.replace(tmp, args.out)
+    atomic_write_text(args.out, json.dumps(out, indent=1) + "\n")
     print(json.dumps(steady, indent=1))
     return 0
 
