@@ -881,13 +881,17 @@ def _split(ints, params):
     return params[0:nf], params[nf:nf + nd], params[nf + nd:]
 
 
+# The user-function kernels take the state as one flat array x = [q, q̇] (2n): Exudyn passes
+# q and q̇ as lists, and one ``np.array(q + q_t)`` is the cheapest way in (1.6 µs, against
+# 2.2 µs for a (2, n) array).
+
 @njit(cache=True)
 def uf_mass_force(t, x, ints, params, mf):
     """One user-function call: M(q) into mf[:n] and f(t, q, q̇) into mf[n] at x = [q, q̇]."""
     floats, dyn, controller = _split(ints, params)
-    q = x[0]
-    qt = x[1]
-    n = q.shape[0]
+    n = x.shape[0] // 2
+    q = x[:n]
+    qt = x[n:]
     M = mf[0:n]
     f = mf[n]
     none = np.empty((1, 1))
@@ -898,19 +902,22 @@ def uf_mass_force(t, x, ints, params, mf):
 @njit(cache=True)
 def uf_force(t, x, ints, params, f):
     floats, dyn, controller = _split(ints, params)
-    ode2_rhs(t, x[0], x[1], ints, floats, dyn, controller, f, np.empty((0, 1)))
+    n = x.shape[0] // 2
+    ode2_rhs(t, x[:n], x[n:], ints, floats, dyn, controller, f, np.empty((0, 1)))
 
 
 @njit(cache=True)
 def uf_jacobian(t, x, ints, params, factor_q, factor_qt, J):
     floats, dyn, controller = _split(ints, params)
-    ode2_jacobian(t, x[0], x[1], ints, floats, dyn, controller, factor_q, factor_qt, J)
+    n = x.shape[0] // 2
+    ode2_jacobian(t, x[:n], x[n:], ints, floats, dyn, controller, factor_q, factor_qt, J)
 
 
 @njit(cache=True)
 def uf_jacobian_fd(t, x, ints, params, factor_q, factor_qt, J):
     floats, dyn, controller = _split(ints, params)
-    ode2_jacobian_fd(t, x[0].copy(), x[1].copy(), ints, floats, dyn, controller, factor_q, factor_qt, J)
+    n = x.shape[0] // 2
+    ode2_jacobian_fd(t, x[:n].copy(), x[n:].copy(), ints, floats, dyn, controller, factor_q, factor_qt, J)
 
 
 class BodyModel:
@@ -1038,26 +1045,31 @@ class BodyModel:
         out = mass_force[ncoord]
         jac = np.zeros((ncoord, ncoord))
         asarray = np.array
-        cache = [None, None, None]  # t, q, q_t of the mass call whose f is in `out`, until used
+        # t, q, q_t, x of the last mass call; cache[0] (its f is in `out`) is cleared once used.
+        # Exudyn asks for the Jacobian at the state of the mass call before it: x is reused.
+        cache = [None, None, None, None]
 
         def mass_user_function(mbs, t, item, q, q_t):
-            uf_mass_force(t, asarray((q, q_t)), ints, params, mass_force)
+            x = asarray(q + q_t)
+            uf_mass_force(t, x, ints, params, mass_force)
             cache[0] = t
             cache[1] = q
             cache[2] = q_t
+            cache[3] = x
             return mass
 
         def force_user_function(mbs, t, item, q, q_t):
             if cache[0] == t and cache[1] == q and cache[2] == q_t:
                 cache[0] = None
                 return out
-            uf_force(t, asarray((q, q_t)), ints, params, out)
+            uf_force(t, asarray(q + q_t), ints, params, out)
             return out
 
         jacobian_kernel = uf_jacobian if jacobian == "analytic" else uf_jacobian_fd
 
         def jacobian_user_function(mbs, t, item, q, q_t, f_q, f_qt):
-            jacobian_kernel(t, asarray((q, q_t)), ints, params, f_q, f_qt, jac)
+            x = cache[3] if cache[1] == q and cache[2] == q_t else asarray(q + q_t)
+            jacobian_kernel(t, x, ints, params, f_q, f_qt, jac)
             return jac
 
         self._force_user_function = force_user_function

@@ -35,6 +35,23 @@ STOP_REASONS = ("energy_limit", "fall", "time_limit", "diverged")
 
 # bits of `watch_points`' answer
 FALLEN, RIGHT_FOOT_DOWN, LEFT_FOOT_DOWN = 1, 2, 4
+# further bits of `step_check`'s answer: the run stops, and why
+STOP_DIVERGED, STOP_ENERGY_LIMIT, STOP_FALL = 8, 16, 32
+STOP = STOP_DIVERGED | STOP_ENERGY_LIMIT | STOP_FALL
+
+# `step_check`'s state array (one per run; NaN = not yet)
+(S_LAST_END, S_T, S_ENERGY, S_PREV_E, S_PREV_X, S_PREV_T, S_LIMIT_T, S_LIMIT_X, S_FALL_X, S_FALL_T,
+ S_FALL_E) = range(11)
+STATE_LENGTH = 11
+# `step_check`'s constants: watched points, then the stop rules
+(P_N_KNEES, P_N_RIGHT, P_HIP_MIN_Y, P_HEAD_MIN_Y, P_ENERGY_MASS, P_ENERGY_LIMIT, P_RUN_PAST) = range(7)
+
+
+def new_step_state() -> np.ndarray:
+    """A fresh `step_check` state: time 0, no energy limit reached, no fall."""
+    state = np.zeros(STATE_LENGTH)
+    state[S_LIMIT_T:] = np.nan
+    return state
 
 
 @njit(cache=True)
@@ -57,6 +74,48 @@ def watch_points(q, ints, floats, segments, points, n_knees, n_right, hip_min_y,
     for i in range(start, out.shape[0]):
         if out[i, 1] < 0.0:
             flags |= 2 if i < start + n_right else 4
+    return flags
+
+
+@njit(cache=True)
+def step_check(t_end, q, qt, ints, floats, segments, points, constants, out, state):
+    """The stop rules of the module docstring, once per solver step, compiled.
+
+    Exudyn passes ``t_end``, the time at the END of the step about to be taken, while ``q``,
+    ``qt`` are still those at its start: the start is the end of the last accepted step (a
+    retried step is called again with a smaller end time). Updates ``state`` (see
+    `new_step_state`: the step's start time ``S_T`` s, energy ``S_ENERGY`` J, the energy
+    limit's interpolated time and hip position, the fall's) and returns `watch_points`' bits
+    plus one `STOP` bit if the run should stop here."""
+    if t_end > state[S_LAST_END]:
+        state[S_T] = state[S_LAST_END]
+    state[S_LAST_END] = t_end
+    t = state[S_T]
+    energy = qt[qt.shape[0] - 1] * constants[P_ENERGY_MASS]
+    state[S_ENERGY] = energy
+    x = q[0]
+    if not (math.isfinite(x) and math.isfinite(energy) and abs(q[1]) < 1e3 and abs(q[2]) < 1e3):
+        return STOP_DIVERGED
+    flags = watch_points(q, ints, floats, segments, points, int(constants[P_N_KNEES]), int(constants[P_N_RIGHT]),
+                         constants[P_HIP_MIN_Y], constants[P_HEAD_MIN_Y], out)
+    limit = constants[P_ENERGY_LIMIT]
+    if math.isnan(state[S_LIMIT_T]) and energy >= limit:
+        e0 = state[S_PREV_E]
+        w = (limit - e0) / (energy - e0) if energy > e0 else 1.0
+        state[S_LIMIT_T] = state[S_PREV_T] + w * (t - state[S_PREV_T])
+        state[S_LIMIT_X] = state[S_PREV_X] + w * (x - state[S_PREV_X])
+        if constants[P_RUN_PAST] <= 0:
+            return flags | STOP_ENERGY_LIMIT
+    state[S_PREV_E] = energy
+    state[S_PREV_X] = x
+    state[S_PREV_T] = t
+    if flags & FALLEN:
+        state[S_FALL_X] = x
+        state[S_FALL_T] = t
+        state[S_FALL_E] = energy
+        return flags | STOP_FALL
+    if not math.isnan(state[S_LIMIT_T]) and t - state[S_LIMIT_T] >= constants[P_RUN_PAST]:
+        return flags | STOP_ENERGY_LIMIT
     return flags
 
 
@@ -165,33 +224,52 @@ class Simulator:
                             len(self._knee_points), len(feet["right"]),
                             settings.fall_hip_fraction * self.standing_hip_height_m, self.standing_hip_height_m,
                             np.zeros((len(self._watch_segments), 2)))
+        self._step_constants = np.array([len(self._knee_points), len(feet["right"]),
+                                         settings.fall_hip_fraction * self.standing_hip_height_m,
+                                         self.standing_hip_height_m, settings.model.energy_mass,
+                                         settings.energy_limit_J, settings.run_past_limit_s], dtype=float)
         self._sim = solver_settings(self.exu, self.settings)
         self._recording = None
         self.mbs = self.model.mbs
-        self.mbs.SetPreStepUserFunction(self._pre_step)
         self._state = None
+        self._step_state = new_step_state()
+        self.mbs.SetPreStepUserFunction(self._make_pre_step())
 
     # --- the per-step check (the only Python run each step)
 
-    def _pre_step(self, mbs, t_end):
-        # Exudyn passes the time at the END of the step about to be taken, while the
-        # coordinates are still those at its start: the start is the end of the last
-        # accepted step (a retried step is called again with a smaller end time).
+    def _make_pre_step(self):
+        """Exudyn's pre-step function: `step_check` on the coordinates at the step's start,
+        then (only when the run needs them) the stance reflex's foot flags, the heel-strike
+        schedule and the recording; ``False`` stops the solver."""
+        system = self.mbs.systemData
+        get_q, get_qt = system.GetODE2Coordinates, system.GetODE2Coordinates_t
+        model = self.model
+        args = (model.ints, model.floats, self._watch_segments, self._watch_points, self._step_constants,
+                self._watch_args[-1], self._step_state)
+        step = self._step_state
+
+        def pre_step(mbs, t_end):
+            q = get_q()
+            qt = get_qt()
+            flags = step_check(t_end, q, qt, *args)
+            if flags & STOP_DIVERGED:
+                self._state["stop_reason"] = "diverged"
+                return False
+            if self._slow_pre_step:
+                self._feedback_and_record(flags, step[S_T], q, qt)
+            if flags & STOP:
+                self._state["stop_reason"] = "fall" if flags & STOP_FALL else "energy_limit"
+                return False
+            return True
+
+        return pre_step
+
+    def _feedback_and_record(self, flags: int, t: float, q, qt) -> None:
+        """The pre-step's optional part: stance-reflex foot flags, the heel-strike schedule
+        (its state decided here and held over the step), a recorded sample."""
         st = self._state
-        if t_end > st["last_end"]:
-            st["t_start"] = st["last_end"]
-        st["last_end"] = t_end
-        t = st["t_start"]
-        q = mbs.systemData.GetODE2Coordinates()
-        qt = mbs.systemData.GetODE2Coordinates_t()
-        energy = qt[-1] * self.settings.model.energy_mass
-        x = q[0]
-        if not (math.isfinite(x) and math.isfinite(energy) and abs(q[1]) < 1e3 and abs(q[2]) < 1e3):
-            st["stop_reason"] = "diverged"
-            return False
-        flags = watch_points(q, *self._watch_args)
+        controller = self.model.controller
         if self._stance_reflex:
-            controller = self.model.controller
             controller[37] = 1.0 if flags & RIGHT_FOOT_DOWN else 0.0
             controller[38] = 1.0 if flags & LEFT_FOOT_DOWN else 0.0
         schedule = st["schedule"]
@@ -199,33 +277,12 @@ class Simulator:
             # foot-contact feedback: decide the state here, hold its levels over the step
             down = bool(flags & (RIGHT_FOOT_DOWN if schedule.swing_side() == "right" else LEFT_FOOT_DOWN))
             state, swapped = schedule.update(t, down)
-            controller = self.model.controller
             controller[0] = 1e30  # state 1 forever: the force function reads row 0
             controller[5:11] = swapped_levels(self._levels, state, swapped)
             st["state"] = (state + 1, swapped)
         if self._recording is not None and t >= st["next_output"] - 1e-12:
-            self._recording.append((t, q.copy(), qt.copy(), st["state"], self.model.controller.copy()))
+            self._recording.append((t, q.copy(), qt.copy(), st["state"], controller.copy()))
             st["next_output"] += 1.0 / self.settings.output_rate_Hz
-        if st["limit_time"] is None and energy >= self.settings.energy_limit_J:
-            e0, x0, t0 = st["prev"]
-            w = (self.settings.energy_limit_J - e0) / (energy - e0) if energy > e0 else 1.0
-            st["limit_time"] = t0 + w * (t - t0)
-            st["limit_x"] = x0 + w * (x - x0)
-            st["limit_energy"] = self.settings.energy_limit_J
-            if self.settings.run_past_limit_s <= 0:
-                st["stop_reason"] = "energy_limit"
-                return False
-        st["prev"] = (energy, x, t)
-        if flags & FALLEN:
-            st["stop_reason"] = "fall"
-            st["fall_x"] = x
-            st["fall_t"] = t
-            st["fall_energy"] = energy
-            return False
-        if st["limit_time"] is not None and t - st["limit_time"] >= self.settings.run_past_limit_s:
-            st["stop_reason"] = "energy_limit"
-            return False
-        return True
 
     def _fallen(self, q) -> bool:
         """The fall rule of the module docstring at coordinates ``q``."""
@@ -252,9 +309,10 @@ class Simulator:
         self._controller = controller
         self._stance_reflex = cs.trunk_reflex_hips == "stance"
         schedule = HeelStrikeSchedule(controller.durations_s) if cs.swing_ends_at_heel_strike else None
-        self._state = {"schedule": schedule, "state": None, "t_start": 0.0, "last_end": 0.0, "stop_reason": None, "limit_time": None, "limit_x": None, "limit_energy": None,
-                       "prev": (0.0, 0.0, 0.0), "fall_x": None, "next_output": 0.0}
+        self._state = {"schedule": schedule, "state": None, "stop_reason": None, "next_output": 0.0}
+        self._step_state[:] = new_step_state()
         self._recording = [] if record else None
+        self._slow_pre_step = self._stance_reflex or schedule is not None or record
         started = time.perf_counter()
         try:
             self.mbs.SolveDynamic(self._sim, updateInitialValues=False)
@@ -267,6 +325,13 @@ class Simulator:
         t_end = float(self.mbs.systemData.GetTime())
         energy = float(qt[-1] * self.settings.model.energy_mass)
         st = self._state
+        step = self._step_state
+        if not math.isnan(step[S_LIMIT_T]):
+            st.update(limit_time=float(step[S_LIMIT_T]), limit_x=float(step[S_LIMIT_X]),
+                      limit_energy=self.settings.energy_limit_J)
+        else:
+            st.update(limit_time=None, limit_x=None, limit_energy=None)
+        st.update(fall_x=float(step[S_FALL_X]), fall_t=float(step[S_FALL_T]), fall_energy=float(step[S_FALL_E]))
         reason = st["stop_reason"]
         if failed or not np.all(np.isfinite(q)):
             reason = "diverged"
