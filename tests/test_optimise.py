@@ -340,6 +340,30 @@ def test_cli_evolve_takes_options_from_a_config_file_and_writes_a_loadable_best_
     assert "generatons" in capsys.readouterr().err
 
 
+def test_cli_checks_a_brood_size_against_the_population_it_is_given(tmp_path, capsys):
+    """``ga.offspring`` is checked against the run's population (top-level ``population`` or
+    the shaped start's 50), not against the dataclass default of 100."""
+    from pipeline.cli import main
+
+    genome = tmp_path / "handcrafted.json"
+    genome.write_text(json.dumps({"genome": np.zeros(GENOME_LENGTH).tolist()}))
+    config = tmp_path / "half_brood.yaml"
+    config.write_text(yaml.safe_dump({"start": "shaped", "genome": str(genome), "population": 10, "generations": 2,
+                                      "factory": SPHERE, "ga": {"offspring": 5}}))
+    out = tmp_path / "out"
+    assert main(["evolve", str(HUMAN), "--config", str(config), "--out", str(out), "--quiet",
+                 "--checkpoint", str(tmp_path / "c.ckpt")]) == 0
+    best = json.loads((out / "best.json").read_text())
+    assert best["settings"]["ga"]["population"] == 10 and best["settings"]["ga"]["offspring"] == 5
+    rows = (out / "history.csv").read_text().splitlines()
+    assert int(rows[-1].split(",")[1]) <= 10 + 2 * 5  # at most 5 new evaluations a generation
+    config.write_text(yaml.safe_dump({"start": "shaped", "genome": str(genome), "population": 10,
+                                      "factory": SPHERE, "ga": {"offspring": 4}}))
+    assert main(["evolve", str(HUMAN), "--config", str(config), "--out", str(out), "--quiet",
+                 "--checkpoint", str(tmp_path / "d.ckpt")]) == 1
+    assert "at least population - parents_kept = 5, found 4" in capsys.readouterr().err
+
+
 def test_morphology_hash_ignores_shipped_genomes_but_not_the_tables(tmp_path):
     from pipeline.optimise.checkpoint import hash_folder
 

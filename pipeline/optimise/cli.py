@@ -91,16 +91,17 @@ def run_evolve(args) -> int:
     optimiser = _merged(args, config, "optimiser", "ga")
     if start not in STARTS or optimiser not in OPTIMISERS:
         raise UserError(f"start, optimiser: expected one of {STARTS} and {OPTIMISERS}, found {start!r}, {optimiser!r}")
-    ga = settings_from_dict(GASettings, config.get("ga"), "ga")
+    ga_fields = dict(config.get("ga") or {})
     cmaes = settings_from_dict(CMASettings, config.get("cmaes"), "cmaes")
     population = _merged(args, config, "population")
     if optimiser == "ga":
-        if population is None and "population" not in (config.get("ga") or {}):
+        if population is None and "population" not in ga_fields:
             population = PAPER_POPULATION[start]
-        if population is not None:
-            ga = replace(ga, population=int(population))
+        if population is not None:  # before validation: offspring and parents_kept are checked against it
+            ga_fields["population"] = int(population)
     elif population is not None:
         cmaes = replace(cmaes, popsize=int(population))
+    ga = settings_from_dict(GASettings, ga_fields, "ga")
     sigma0 = _merged(args, config, "sigma0")
     if sigma0 is not None:
         cmaes = replace(cmaes, sigma0=float(sigma0))
