@@ -50,6 +50,9 @@ def main(argv=None) -> int:
     args = parser.parse_args(own)
     out = Path(args.out)
     warm_s = warm_cache(ROOT / args.morphology)
+    if (ROOT / out / "history.csv").exists() and "--no-resume" not in extra:
+        print(f"note: {out} holds a run already: evolve resumes it, and the time covers only the generations "
+              f"run now (add --no-resume after -- to time a whole trial)")
     command = [sys.executable, "-m", "pipeline", "evolve", args.morphology, "--out", str(out), "--quiet", *extra]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     with CpuSteal() as steal:
