@@ -40,9 +40,8 @@ STOP_DIVERGED, STOP_ENERGY_LIMIT, STOP_FALL = 8, 16, 32
 STOP = STOP_DIVERGED | STOP_ENERGY_LIMIT | STOP_FALL
 
 # `step_check`'s state array (one per run; NaN = not yet)
-(S_LAST_END, S_T, S_ENERGY, S_PREV_E, S_PREV_X, S_PREV_T, S_LIMIT_T, S_LIMIT_X, S_FALL_X, S_FALL_T,
- S_FALL_E) = range(11)
-STATE_LENGTH = 11
+(S_LAST_END, S_T, S_PREV_E, S_PREV_X, S_PREV_T, S_LIMIT_T, S_LIMIT_X, S_FALL_X, S_FALL_T, S_FALL_E) = range(10)
+STATE_LENGTH = 10
 # `step_check`'s constants: watched points, then the stop rules
 (P_N_KNEES, P_N_RIGHT, P_HIP_MIN_Y, P_HEAD_MIN_Y, P_ENERGY_MASS, P_ENERGY_LIMIT, P_RUN_PAST) = range(7)
 
@@ -84,15 +83,14 @@ def step_check(t_end, q, qt, ints, floats, segments, points, constants, out, sta
     Exudyn passes ``t_end``, the time at the END of the step about to be taken, while ``q``,
     ``qt`` are still those at its start: the start is the end of the last accepted step (a
     retried step is called again with a smaller end time). Updates ``state`` (see
-    `new_step_state`: the step's start time ``S_T`` s, energy ``S_ENERGY`` J, the energy
-    limit's interpolated time and hip position, the fall's) and returns `watch_points`' bits
+    `new_step_state`: the step's start time ``S_T`` s, the energy limit's interpolated time
+    and hip position, the fall's position, time and energy) and returns `watch_points`' bits
     plus one `STOP` bit if the run should stop here."""
     if t_end > state[S_LAST_END]:
         state[S_T] = state[S_LAST_END]
     state[S_LAST_END] = t_end
     t = state[S_T]
     energy = qt[qt.shape[0] - 1] * constants[P_ENERGY_MASS]
-    state[S_ENERGY] = energy
     x = q[0]
     if not (math.isfinite(x) and math.isfinite(energy) and abs(q[1]) < 1e3 and abs(q[2]) < 1e3):
         return STOP_DIVERGED
@@ -220,14 +218,13 @@ class Simulator:
         self._watch_points = np.array([p[1] for p in self._knee_points] + [self._head[1]]
                                       + [(c.position_m[1], -c.position_m[0]) for side in ("right", "left")
                                          for c in feet[side]], dtype=float)
+        watched = (len(self._knee_points), len(feet["right"]),
+                   settings.fall_hip_fraction * self.standing_hip_height_m, self.standing_hip_height_m)
         self._watch_args = (self.model.ints, self.model.floats, self._watch_segments, self._watch_points,
-                            len(self._knee_points), len(feet["right"]),
-                            settings.fall_hip_fraction * self.standing_hip_height_m, self.standing_hip_height_m,
-                            np.zeros((len(self._watch_segments), 2)))
-        self._step_constants = np.array([len(self._knee_points), len(feet["right"]),
-                                         settings.fall_hip_fraction * self.standing_hip_height_m,
-                                         self.standing_hip_height_m, settings.model.energy_mass,
-                                         settings.energy_limit_J, settings.run_past_limit_s], dtype=float)
+                            *watched, np.zeros((len(self._watch_segments), 2)))
+        # `step_check`'s constants (P_*): the watched points' counts and heights, then the stop rules
+        self._step_constants = np.array([*watched, settings.model.energy_mass, settings.energy_limit_J,
+                                         settings.run_past_limit_s], dtype=float)
         self._sim = solver_settings(self.exu, self.settings)
         self._recording = None
         self.mbs = self.model.mbs
@@ -324,41 +321,35 @@ class Simulator:
         qt = self.mbs.systemData.GetODE2Coordinates_t()
         t_end = float(self.mbs.systemData.GetTime())
         energy = float(qt[-1] * self.settings.model.energy_mass)
-        st = self._state
         step = self._step_state
-        if not math.isnan(step[S_LIMIT_T]):
-            st.update(limit_time=float(step[S_LIMIT_T]), limit_x=float(step[S_LIMIT_X]),
-                      limit_energy=self.settings.energy_limit_J)
-        else:
-            st.update(limit_time=None, limit_x=None, limit_energy=None)
-        st.update(fall_x=float(step[S_FALL_X]), fall_t=float(step[S_FALL_T]), fall_energy=float(step[S_FALL_E]))
-        reason = st["stop_reason"]
+        limit_time = float(step[S_LIMIT_T])
+        reached = not math.isnan(limit_time)
+        reason = self._state["stop_reason"]
         if failed or not np.all(np.isfinite(q)):
             reason = "diverged"
         elif reason is None:
-            reason = "energy_limit" if st["limit_time"] is not None else "time_limit"
-        reached = st["limit_time"] is not None
+            reason = "energy_limit" if reached else "time_limit"
         upright_after = None
         if reached:
-            upright_after = min(max(t_end - st["limit_time"], 0.0), self.settings.run_past_limit_s)
+            upright_after = min(max(t_end - limit_time, 0.0), self.settings.run_past_limit_s)
         if reason == "diverged":
             distance = 0.0
         elif reached:
-            distance = float(st["limit_x"])
+            distance = float(step[S_LIMIT_X])
         elif reason == "fall":
-            distance = float(st["fall_x"])
-            t_end = float(st["fall_t"])
+            distance = float(step[S_FALL_X])
+            t_end = float(step[S_FALL_T])
         else:
             distance = float(q[0])
         evaluation = Evaluation(
             distance_m=distance,
-            metabolic_energy_J=float(st["limit_energy"]) if reached else float(st["fall_energy"]) if reason == "fall"
+            metabolic_energy_J=self.settings.energy_limit_J if reached else float(step[S_FALL_E]) if reason == "fall"
             else (energy if math.isfinite(energy) else 0.0),
-            simulated_time_s=float(st["limit_time"]) if reached else t_end,
+            simulated_time_s=limit_time if reached else t_end,
             stop_reason=reason,
             fell=reason == "fall",
             reached_energy_limit=reached,
-            limit_time_s=None if not reached else float(st["limit_time"]),
+            limit_time_s=limit_time if reached else None,
             upright_after_limit_s=upright_after,
             final_hip_x_m=float(q[0]) if math.isfinite(q[0]) else 0.0,
             wall_time_s=wall,

@@ -131,24 +131,16 @@ class Kinematics:
 
 
 def solver_settings(end_s, step_s=0.002, spectral_radius=0.8):
-    """Exudyn settings as the Simulator uses them (see pipeline.simulate.solver_settings)."""
+    """The Simulator's Exudyn settings (`pipeline.simulate.solver_settings`) for ``end_s`` s,
+    at Newton 1e-5 with the Newton matrix kept across steps (Exudyn's default)."""
     import exudyn as exu
 
-    sim = exu.SimulationSettings()
-    n = int(round(end_s / step_s))
-    sim.timeIntegration.numberOfSteps = n
-    sim.timeIntegration.endTime = n * step_s
-    sim.timeIntegration.verboseMode = 0
-    sim.timeIntegration.newton.relativeTolerance = 1e-5
-    sim.timeIntegration.newton.absoluteTolerance = 1e-6
-    sim.timeIntegration.generalizedAlpha.spectralRadius = spectral_radius
-    sim.timeIntegration.newton.numericalDifferentiation.forODE2 = False
-    sim.solution.file.write = False
-    sim.solution.sensors.active = False
-    sim.show.globalTimers = False
-    sim.show.computationTime = False
-    sim.linearSolver.solverType = exu.LinearSolverType.EXUdense
-    return sim
+    from pipeline.simulate import SimulationSettings
+    from pipeline.simulate import solver_settings as simulator_settings
+
+    return simulator_settings(exu, SimulationSettings(step_s=step_s, time_limit_s=end_s, spectral_radius=spectral_radius,
+                                                      newton_relative_tolerance=1e-5,
+                                                      newton_jacobian_every_step=False))
 
 
 def simulate(model: BodyModel, q0, qt0, end_s, step_s=0.002, spectral_radius=0.8):
