@@ -22,8 +22,12 @@ violation is
 
     V = max(0, |v / v* − 1| − tolerance) + (0 if the energy limit was reached else 1)
 
-(+1 more, and no speed term, if the run ended before the window began). Every feasible run
-ranks above every infeasible one; feasible runs rank by lower cost, infeasible ones by lower
+(+1 more, and no speed term, if the run ended before the window began; with ``start_up_grade``
+then also + (1 − the fraction of the time to the window's start that the run lasted), so that
+among runs that all fall during the start-up the one that stood longer ranks higher: without it
+every such run scores the same, and CMA-ES stops on the flat fitness (`tolflatfitness`: a
+chimpanzee search stopped so after 25 evaluations). Every feasible run ranks above every
+infeasible one; feasible runs rank by lower cost, infeasible ones by lower
 violation. The optimisers here maximise one number (reported as ``distance_m``), so the rank is
 encoded as a score:
 
@@ -100,15 +104,20 @@ class CostAtSpeed:
 
 
 def cost_at_speed(window: SpeedWindow | None, target_speed_m_per_s: float, body_mass_kg: float,
-                  reached_energy_limit: bool, speed_tolerance: float = DEFAULT_SPEED_TOLERANCE) -> CostAtSpeed:
-    """Score one run (see the module docstring): a pure function of its window and outcome."""
-    if not (target_speed_m_per_s > 0 and body_mass_kg > 0 and speed_tolerance >= 0):
-        raise ValueError(f"expected a positive target speed and body mass and a tolerance >= 0, found "
-                         f"{target_speed_m_per_s!r}, {body_mass_kg!r}, {speed_tolerance!r}")
+                  reached_energy_limit: bool, speed_tolerance: float = DEFAULT_SPEED_TOLERANCE,
+                  survived_fraction: float = 1.0) -> CostAtSpeed:
+    """Score one run (see the module docstring): a pure function of its window and outcome.
+    ``survived_fraction``: of the time to the window's start, the part the run lasted (0–1); used
+    only when there is no window (the run ended first)."""
+    if not (target_speed_m_per_s > 0 and body_mass_kg > 0 and speed_tolerance >= 0
+            and 0.0 <= survived_fraction <= 1.0):
+        raise ValueError(f"expected a positive target speed and body mass, a tolerance >= 0 and a survived "
+                         f"fraction in [0, 1], found {target_speed_m_per_s!r}, {body_mass_kg!r}, "
+                         f"{speed_tolerance!r}, {survived_fraction!r}")
     fall = 0.0 if reached_energy_limit else 1.0
     duration = None if window is None else window.end_s - window.start_s
     if window is None or not duration > 0:
-        violation = 1.0 + fall
+        violation = 1.0 + fall + (1.0 - survived_fraction)
         return CostAtSpeed(target_speed_m_per_s, None, None, None, violation, False, 1.0 / (1.0 + violation),
                            reached_energy_limit, duration)
     speed = window.speed_m_per_s
@@ -163,6 +172,13 @@ def window_from_trajectory(traj, start_s: float) -> SpeedWindow | None:
                        float(np.interp(start_s, t, e)), float(e[-1]))
 
 
+def start_up_survived(evaluation, window_start_s: float) -> float:
+    """Of the time to ``window_start_s`` (s), the part a `pipeline.simulate.Evaluation` run lasted (0–1)."""
+    if window_start_s <= 0:
+        return 1.0
+    return min(1.0, max(0.0, evaluation.simulated_time_s / window_start_s))
+
+
 def speed_at_froude(froude_number: float, leg_length_m: float, gravity_m_per_s2: float = GRAVITY_M_PER_S2) -> float:
     """Speed (m s⁻¹) at Froude number v² / (g L) for leg length L (m)."""
     return math.sqrt(froude_number * gravity_m_per_s2 * leg_length_m)
@@ -170,12 +186,15 @@ def speed_at_froude(froude_number: float, leg_length_m: float, gravity_m_per_s2:
 
 def make_cost_at_speed_fitness(morphology_dir: str, target_speed_m_per_s: float, settings: dict | None = None,
                                window_start_s: float = DEFAULT_WINDOW_START_S,
-                               speed_tolerance: float = DEFAULT_SPEED_TOLERANCE, walking_test: bool = False):
+                               speed_tolerance: float = DEFAULT_SPEED_TOLERANCE, walking_test: bool = False,
+                               start_up_grade: bool = False):
     """Factory for ``python -m pipeline evolve --factory pipeline.cost_at_speed:make_cost_at_speed_fitness``
     (``factory_kwargs``: ``target_speed_m_per_s``, optionally ``window_start_s``, ``speed_tolerance``,
     ``walking_test``): builds the model(s) once, returns ``(genome, controller=None) -> CostAtSpeed``
     (``controller``: a `ControllerSettings` for the run, as a servo encoding decodes it, in place of
-    ``settings``' own). ``walking_test``: the module docstring's walking test inside the objective."""
+    ``settings``' own). ``walking_test``: the module docstring's walking test inside the objective.
+    ``start_up_grade``: runs that end before the window rank by how long they stood (off by
+    default: the objective of the settings files written before it, which record no such key)."""
     from pipeline.morphology import load_morphology
     from pipeline.robustness import conditions
     from pipeline.simulate import SimulationSettings, Simulator
@@ -192,7 +211,8 @@ def make_cost_at_speed_fitness(morphology_dir: str, target_speed_m_per_s: float,
         label, reference = simulators[0]
         evaluation = reference.run(genome, window_start_s=window_start_s, controller=controller)
         verdict = cost_at_speed(window_from_evaluation(evaluation), target_speed_m_per_s, mass,
-                                evaluation.reached_energy_limit, speed_tolerance)
+                                evaluation.reached_energy_limit, speed_tolerance,
+                                start_up_survived(evaluation, window_start_s) if start_up_grade else 1.0)
         if not walking_test:
             return verdict
         return with_walking_test(verdict, *_walking_test_passed(simulators, label, evaluation, genome, controller,

@@ -51,6 +51,26 @@ def test_a_fall_or_a_missing_window_is_infeasible():
         cas.cost_at_speed(window, 0.0, MASS, True)
 
 
+def test_runs_that_fall_before_the_window_rank_by_how_long_they_stood():
+    # without the grade every such run scored 1 / 3 and CMA-ES stopped on the flat fitness
+    early = cas.cost_at_speed(None, 1.0, MASS, reached_energy_limit=False, survived_fraction=0.2)
+    late = cas.cost_at_speed(None, 1.0, MASS, reached_energy_limit=False, survived_fraction=0.9)
+    assert early.violation == pytest.approx(2.8) and late.violation == pytest.approx(2.1)
+    assert early.distance_m < late.distance_m < 1 / 3 + 1e-12
+    reached = cas.cost_at_speed(synthetic_window(), 1.0, MASS, reached_energy_limit=False)  # fell in the window
+    assert late.distance_m < reached.distance_m
+    with pytest.raises(ValueError):
+        cas.cost_at_speed(None, 1.0, MASS, False, survived_fraction=1.5)
+
+
+def test_the_start_up_survived_is_the_run_time_over_the_window_start():
+    class Run:
+        simulated_time_s = 1.2
+    assert cas.start_up_survived(Run(), 3.0) == pytest.approx(0.4)
+    Run.simulated_time_s = 7.0
+    assert cas.start_up_survived(Run(), 3.0) == 1.0
+
+
 def test_ranking_is_feasibility_first_then_cost_then_violation():
     cheap_but_slow = cas.cost_at_speed(synthetic_window(speed=0.8, power=50.0), 1.0, MASS, True)
     dear_but_on_speed = cas.cost_at_speed(synthetic_window(speed=1.0, power=600.0), 1.0, MASS, True)
@@ -126,6 +146,23 @@ def test_walking_test_inside_the_objective_runs_the_four_conditions():
     assert scored.cost_J_per_kg_m == pytest.approx(plain.cost_J_per_kg_m)  # the watch past the limit changes nothing
     fallen = fitness(genome * 0.0)  # no controller: it falls at the reference
     assert not fallen.feasible and fallen.walking_test_passed == 0 and fallen.violation > 1.5
+
+
+def test_with_the_start_up_grade_a_fall_before_the_window_scores_by_the_time_it_stood():
+    from pipeline.controller import load_genome
+    from pipeline.simulate import SimulationSettings, Simulator, genome_settings
+    from pipeline.morphology import load_morphology
+
+    best = HUMAN / "genomes" / "best.json"
+    settings = genome_settings(best)
+    limp = load_genome(best) * 0.0  # no muscle drive: the body folds within the start-up
+    fell = Simulator(load_morphology(HUMAN), SimulationSettings.from_dict(settings)).run(limp)
+    assert not fell.reached_energy_limit and 0.0 < fell.simulated_time_s < 3.0
+    flat = cas.make_cost_at_speed_fitness(str(HUMAN), 1.0, settings, window_start_s=3.0)(limp)
+    graded = cas.make_cost_at_speed_fitness(str(HUMAN), 1.0, settings, window_start_s=3.0,
+                                            start_up_grade=True)(limp)
+    assert flat.violation == pytest.approx(2.0)
+    assert graded.violation == pytest.approx(3.0 - fell.simulated_time_s / 3.0)
 
 
 def test_the_shipped_human_gait_at_1_3_m_per_s_holds_its_speed_and_walks():

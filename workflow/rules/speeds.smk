@@ -46,7 +46,8 @@ def speed_contents(species, k):
     out["factory_kwargs"] = {"target_speed_m_per_s": SPEED_TARGETS[species][k],
                              "window_start_s": SPEED_GRID["window_start_s"],
                              "speed_tolerance": SPEED_GRID["speed_tolerance"],
-                             "walking_test": SPEED_GRID["walking_test"]}
+                             "walking_test": SPEED_GRID["walking_test"],
+                             "start_up_grade": SPEED_GRID["start_up_grade"]}
     out["simulation"] = {**out["simulation"], "energy_limit_J_per_kg": SPEED_GRID["energy_limit_J_per_kg"],
                          **SPEED_GRID["simulation_by_species"].get(species, {})}
     out["cmaes"] = {**SEARCH["cmaes"], "sigma0": SPEED_GRID["sigma0"]}

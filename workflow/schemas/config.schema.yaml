@@ -324,6 +324,12 @@ properties:
         exclusiveMinimum: 0
         default: 0.05
         description: The window's mean speed must be within this fraction of the target.
+      start_up_grade:
+        type: boolean
+        default: true
+        description: >
+          Runs that fall before the objective's window rank by how long they stood (pipeline.cost_at_speed);
+          false: they all score alike, as before December 2026, and CMA-ES may stop on the flat fitness.
       walking_test:
         type: boolean
         default: true
