@@ -311,6 +311,8 @@ def test_the_speed_grid_runs_and_puts_its_curves_in_the_comparison(tmp_path):
     assert float(recost[0]["cost_J_per_kg_m"]) != pytest.approx(float(points[0]["cost_J_per_kg_m"]), rel=0.01)
     assert (Path(points[0]["run_dir"]) / "analysis" / "gait_pattern.json").is_file()  # the baseline's joint angles
     assert abs(float(points[0]["speed_error"])) <= 0.05 and points[0]["cost_basis"].startswith("muscle-only gross")
+    objective = yaml.safe_load((results / "settings" / "human" / "speed-v0.yaml").read_text())["factory_kwargs"]
+    assert objective["walking_test"] is True and objective["start_up_grade"] is True  # recorded, so replays know
     curve = [c for c in rows_of(results / "comparison" / "cost_speed_curves.csv") if c["energetics"] == "minetti_alexander"]
     assert len(curve) == 1 and float(curve[0]["cost_J_per_kg_m"]) == pytest.approx(float(points[0]["cost_J_per_kg_m"]))
     html = (results / "comparison" / "comparison.html").read_text()
