@@ -284,6 +284,16 @@ def test_the_speed_grid_is_off_by_default_and_targets_the_humans_froude_numbers(
     assert froude == pytest.approx([0.6 ** 2 / (9.81 * legs["human"]), 1.6 ** 2 / (9.81 * legs["human"])])
 
 
+def test_a_misspelt_species_in_the_speed_grids_overrides_is_an_error(tmp_path):
+    override = tmp_path / "grid.yaml"
+    override.write_text(yaml.safe_dump({"speed_grid": {**config_of("default")["speed_grid"], "run": True,
+                                                       "generations_by_species": {"orangutang": 5}}}))
+    result = snakemake("-n", "--configfile", "config/default.yaml", str(override), "--config",
+                       f"results={tmp_path}/results")
+    assert result.returncode != 0
+    assert "speed_grid.generations_by_species: no species folder orangutang" in result.stderr + result.stdout
+
+
 def test_the_speed_grid_runs_and_puts_its_curves_in_the_comparison(tmp_path):
     """The human alone, its shipped gait (0.764 m/s over the window from 3 s on the speed grid's
     6000 J) as the start at two targets and no generations: at 0.76 m/s the speed is held and the

@@ -8,8 +8,15 @@
 from pipeline.cost_at_speed import speed_at_froude
 from pipeline.gait import leg_length_from_morphology
 
-SPEED_GRID = config["speed_grid"]
 from pipeline.constants import GRAVITY_M_PER_S2
+
+SPEED_GRID = config["speed_grid"]
+_SPECIES_FOLDERS = sorted(p.name for p in MORPHOLOGIES.iterdir() if (p / "metadata.yaml").is_file())
+for _key in ("generations_by_species", "simulation_by_species"):  # a misspelt species would be ignored
+    _unknown = sorted(set(SPEED_GRID[_key]) - set(_SPECIES_FOLDERS))
+    if _unknown:
+        raise WorkflowError(f"config speed_grid.{_key}: no species folder {', '.join(_unknown)} in {MORPHOLOGIES}; "
+                            f"expected one of {', '.join(_SPECIES_FOLDERS)}")
 
 
 def _leg_length(species):
@@ -62,7 +69,9 @@ def speed_checkpoint(wildcards):
 
 
 def speed_generations(species):
-    """CMA-ES generations of a species' speed searches (the baseline may get more)."""
+    """CMA-ES generations of a species' speed searches (the baseline, or a named species, may get more)."""
+    if species in SPEED_GRID["generations_by_species"]:
+        return SPEED_GRID["generations_by_species"][species]
     return SPEED_GRID["baseline_generations"] if species == BASELINE and SPEED_GRID["baseline_generations"] \
         is not None else SPEED_GRID["generations"]
 

@@ -304,6 +304,14 @@ properties:
         description: >
           CMA-ES generations per speed for the baseline species (null: generations); its curve is
           the one validated against measurement, so it may get the larger budget.
+      generations_by_species:
+        type: object
+        additionalProperties: {type: integer, minimum: 0}
+        default: {}
+        description: >
+          CMA-ES generations per speed for the named species, in place of generations (or
+          baseline_generations): a species whose searches are slow to find a walking gait may
+          get more.
       popsize:
         type: integer
         minimum: 2
