@@ -11,6 +11,8 @@ speed_grid:
   other_species_at_human_speeds_m_per_s: [0.6, 1.0, 1.4, 0.45, 1.1]  # 0.45 and 1.1: the orang-utan's and the chimpanzee's own gaits' Froude numbers (appended: the points are numbered in this order)
   generations: 70
   baseline_generations: 150  # the human's curve is the validated one: 1812 evaluations per speed
+  generations_by_species:  # after 70, the orang-utan held only its own gait's speed (0.39 m/s): 80 more, resumed
+    orangutan: 150
   popsize: 12
   sigma0: 0.15
   window_start_s: 3.0
