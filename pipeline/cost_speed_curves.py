@@ -84,8 +84,12 @@ class MinimumCost:
     fit_speed_m_per_s: float | None
     fit_cost_J_per_kg_m: float | None
     at_end: bool  # the cheapest point is the slowest or the fastest: the true minimum may lie beyond
+    points: int = 0  # on the curve
 
     def describe(self) -> str:
+        if self.points == 1:
+            return (f"one point only, {self.lowest_cost_J_per_kg_m:.2f} J/(kg m) at {self.lowest_speed_m_per_s:.2f} "
+                    f"m/s: no curve, so no minimum-cost speed")
         text = f"cheapest point {self.lowest_cost_J_per_kg_m:.2f} J/(kg m) at {self.lowest_speed_m_per_s:.2f} m/s"
         if self.fit_speed_m_per_s is not None:
             text += (f"; parabola through it and its neighbours: {self.fit_cost_J_per_kg_m:.2f} J/(kg m) at "
@@ -168,7 +172,7 @@ def minimum_of(species: str, energetics: str, speeds_m_per_s: Sequence[float],
         if a > 0:
             fit_v, fit_c = float(-b / (2 * a)), float(c0 - b * b / (4 * a))
     return MinimumCost(species, energetics, float(v[i]), float(c[i]), fit_v, fit_c,
-                       at_end=v.size > 1 and i in (0, v.size - 1))
+                       at_end=v.size > 1 and i in (0, v.size - 1), points=int(v.size))
 
 
 def minimum_cost(points: Sequence[CurvePoint], species: str,

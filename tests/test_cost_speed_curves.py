@@ -68,6 +68,8 @@ def test_minimum_of_a_parabola_is_its_vertex_and_an_end_minimum_is_flagged():
     rising = csc.minimum_of("human", "minetti_alexander", v, [1.0 + x for x in v])
     assert rising.at_end and rising.fit_speed_m_per_s is None and rising.lowest_speed_m_per_s == 0.6
     assert csc.minimum_of("human", "minetti_alexander", [], []) is None
+    alone = csc.minimum_of("orangutan", "minetti_alexander", [0.39], [2.8])
+    assert alone.points == 1 and not alone.at_end and "no minimum-cost speed" in alone.describe()
 
 
 def test_energetics_make_separate_curves_with_their_own_basis():
