@@ -36,10 +36,15 @@ SEARCH = config["search"]
 SCREEN = config["screen"]
 
 
-def _species_list():
+def species_folders():
+    """The species folders under ``morphologies`` (those with a metadata.yaml), sorted."""
     if not MORPHOLOGIES.is_dir():
         raise WorkflowError(f"morphologies: expected a folder of species, found no folder {MORPHOLOGIES}")
-    found = sorted(p.name for p in MORPHOLOGIES.iterdir() if (p / "metadata.yaml").is_file())
+    return sorted(p.name for p in MORPHOLOGIES.iterdir() if (p / "metadata.yaml").is_file())
+
+
+def _species_list():
+    found = species_folders()
     wanted = found if config["species"] == "all" else list(config["species"])
     missing = [s for s in wanted + [BASELINE] if s not in found]
     if missing:

@@ -11,7 +11,7 @@ from pipeline.gait import leg_length_from_morphology
 from pipeline.constants import GRAVITY_M_PER_S2
 
 SPEED_GRID = config["speed_grid"]
-_SPECIES_FOLDERS = sorted(p.name for p in MORPHOLOGIES.iterdir() if (p / "metadata.yaml").is_file())
+_SPECIES_FOLDERS = species_folders()
 for _key in ("generations_by_species", "simulation_by_species"):  # a misspelt species would be ignored
     _unknown = sorted(set(SPEED_GRID[_key]) - set(_SPECIES_FOLDERS))
     if _unknown:
