@@ -138,11 +138,16 @@ def load_curve_rows(path: str | Path) -> list[dict]:
     return out
 
 
+def energetics_of(row: Mapping) -> str:
+    """A grid row's muscle energetics model (rows written before the column: the default)."""
+    return row.get("energetics") or DEFAULT_ENERGETICS
+
+
 def curve_points(rows: Sequence[Mapping]) -> list[CurvePoint]:
     """Group rows into points (species × target speed, or × speed to 0.01 m/s), means and SDs."""
     groups: dict[tuple, list[Mapping]] = {}
     for r in rows:
-        key = (r["species"], r.get("energetics") or DEFAULT_ENERGETICS,
+        key = (r["species"], energetics_of(r),
                r.get("target_speed_m_per_s") or round(float(r["speed_m_per_s"]), 2))
         groups.setdefault(key, []).append(r)
     points = []

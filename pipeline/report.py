@@ -1193,9 +1193,9 @@ def speed_grid_html(points_csv: str | Path | None, figure: str | Path | None) ->
         return ""
     with open(points_csv, newline="", encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))
-    from pipeline.cost_speed_curves import DEFAULT_ENERGETICS
+    from pipeline.cost_speed_curves import DEFAULT_ENERGETICS, energetics_of
 
-    table = [[r["species"] + ("" if (r.get("energetics") or DEFAULT_ENERGETICS) == DEFAULT_ENERGETICS
+    table = [[r["species"] + ("" if energetics_of(r) == DEFAULT_ENERGETICS
                               else f" ({r['energetics']}, same gait)"),
               _fmt(_float(r["target_speed_m_per_s"]), 2), _fmt(_float(r["target_froude_number"]), 3),
               _fmt(_float(r["speed_m_per_s"]), 2), _signed_percent(_float(r["speed_error"])),
@@ -1216,13 +1216,13 @@ def speed_grid_html(points_csv: str | Path | None, figure: str | Path | None) ->
 def _speed_gait_pattern_html(rows: Sequence[Mapping], human_species: str = "human") -> str:
     """The joint angles of the usable human point nearest the published pattern's speed (its
     ``analysis/gait_pattern.json``, from ``analyse --gait-pattern``), if the grid analysed any."""
-    from pipeline.cost_speed_curves import DEFAULT_ENERGETICS
+    from pipeline.cost_speed_curves import DEFAULT_ENERGETICS, energetics_of
 
     best = None
     for r in rows:
         record_path = Path(r.get("run_dir") or "") / "analysis" / "gait_pattern.json"
-        if r["species"] != human_species or r["usable"] != "true" or (r.get("energetics") or DEFAULT_ENERGETICS) \
-                != DEFAULT_ENERGETICS or not record_path.is_file():
+        if r["species"] != human_species or r["usable"] != "true" or energetics_of(r) != DEFAULT_ENERGETICS \
+                or not record_path.is_file():
             continue
         record = json.loads(record_path.read_text(encoding="utf-8"))
         gap = abs(_float(r["speed_m_per_s"]) - float(record.get("published_speed_m_per_s") or 0.0))
@@ -1240,7 +1240,7 @@ def _minima_html(rows: Sequence[Mapping]) -> str:
     """Each curve's minimum-cost speed, the human's beside the measured net relation's."""
     from pipeline import cost_speed_curves as curves
 
-    usable = [{"species": r["species"], "energetics": r.get("energetics") or curves.DEFAULT_ENERGETICS,
+    usable = [{"species": r["species"], "energetics": curves.energetics_of(r),
                "target_speed_m_per_s": _float(r["target_speed_m_per_s"]), "speed_m_per_s": _float(r["speed_m_per_s"]),
                "cost_J_per_kg_m": _float(r["cost_J_per_kg_m"]), "leg_length_m": _float(r["leg_length_m"])}
               for r in rows if r["usable"] == "true"]
