@@ -190,7 +190,7 @@ def make_cost_at_speed_fitness(morphology_dir: str, target_speed_m_per_s: float,
                                start_up_grade: bool = False):
     """Factory for ``python -m pipeline evolve --factory pipeline.cost_at_speed:make_cost_at_speed_fitness``
     (``factory_kwargs``: ``target_speed_m_per_s``, optionally ``window_start_s``, ``speed_tolerance``,
-    ``walking_test``): builds the model(s) once, returns ``(genome, controller=None) -> CostAtSpeed``
+    ``walking_test``, ``start_up_grade``): builds the model(s) once, returns ``(genome, controller=None) -> CostAtSpeed``
     (``controller``: a `ControllerSettings` for the run, as a servo encoding decodes it, in place of
     ``settings``' own). ``walking_test``: the module docstring's walking test inside the objective.
     ``start_up_grade``: runs that end before the window rank by how long they stood (off by
