@@ -105,7 +105,10 @@ def froude_number(speed_m_per_s, leg_length_m, gravity_m_per_s2: float = GRAVITY
 
 
 def load_curve_rows(path: str | Path) -> list[dict]:
-    """Read and check the results CSV; every problem as ``file:row:column: expected ..., found ...``."""
+    """Read and check a cost-at-speed CSV (the speed grid's ``speed_grid.csv`` or a hand-made one);
+    every problem as ``file:row:column: expected ..., found ...``. Rows the grid marks not usable
+    (``usable`` false: speed not held or walking test failed) are left out, and each row keeps its
+    ``energetics`` model, so the curves are the report's."""
     path = Path(path)
     try:
         with path.open(newline="", encoding="utf-8") as fh:
@@ -121,7 +124,13 @@ def load_curve_rows(path: str | Path) -> list[dict]:
     if "target_speed_m_per_s" in header:
         numeric.append("target_speed_m_per_s")
     for i, row in enumerate(rows, start=2):
-        parsed = {"species": row["species"].strip(), "seed": row["seed"].strip()}
+        usable = (row.get("usable") or "true").strip().lower()
+        if usable not in ("true", "false"):
+            problems.append(f"{path}:{i}:usable: expected true or false, found {row['usable']!r}")
+        if usable == "false":
+            continue
+        parsed = {"species": row["species"].strip(), "seed": row["seed"].strip(),
+                  "energetics": (row.get("energetics") or DEFAULT_ENERGETICS).strip()}
         if not parsed["species"]:
             problems.append(f"{path}:{i}:species: expected a name, found nothing")
         for col in numeric:
@@ -243,7 +252,7 @@ def plot_cost_speed_curves(points: Sequence[CurvePoint], path_stem: str | Path,
         default = metabolism.load_net_cost_relations()
         net_relation, second_relation = default.primary, default.secondary
     relation = net_relation
-    fig = Figure(figsize=(11, 6.5), layout="constrained")
+    fig = Figure(figsize=(12, 7), layout="constrained")
     by_speed, by_froude = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2, sharey=None)
     _plot_net_relations(((by_speed, lambda s: s), (by_froude, lambda s: froude_number(s, human_leg_length_m))),
                         relation, second_relation)
@@ -261,7 +270,7 @@ def plot_cost_speed_curves(points: Sequence[CurvePoint], path_stem: str | Path,
                          key=lambda p: p.speed_m_per_s)
             other = energetics != DEFAULT_ENERGETICS
             label = f"{name}, this model (muscle-only gross" + (
-                f", {ENERGETICS_LABELS.get(energetics, energetics)} energetics, same gaits)" if other else ")"
+                f", {ENERGETICS_LABELS.get(energetics, energetics)}, same gaits)" if other else ")"
             ) + _minimum_text(name, energetics, pts)
             for ax, x, xerr in ((by_speed, [p.speed_m_per_s for p in pts], [p.speed_sd_m_per_s for p in pts]),
                                 (by_froude, [p.froude_number for p in pts], None)):

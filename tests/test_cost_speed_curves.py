@@ -39,6 +39,23 @@ def test_bad_rows_are_reported_with_file_row_and_column(tmp_path):
         csc.load_curve_rows(short)
 
 
+def test_the_grids_csv_reads_back_as_the_reports_curves(tmp_path):
+    # a speed_grid.csv: a point that failed (usable false) is left out, a re-costed gait is its own curve
+    header = ("species", "target_speed_m_per_s", "speed_m_per_s", "cost_J_per_kg_m", "usable", "seed",
+              "leg_length_m", "energetics")
+    path = write_rows(tmp_path / "grid.csv", [("human", 1.0, 0.98, 4.0, "true", 1, 0.875, "minetti_alexander"),
+                                              ("human", 1.0, 0.98, 5.0, "true", 1, 0.875, "umberger2003"),
+                                              ("human", 1.4, 1.10, 9.0, "false", 1, 0.875, "minetti_alexander")],
+                      header=header)
+    points = csc.curve_points(csc.load_curve_rows(path))
+    assert sorted((p.energetics, p.target_speed_m_per_s, p.n, p.cost_J_per_kg_m) for p in points) == [
+        ("minetti_alexander", 1.0, 1, 4.0), ("umberger2003", 1.0, 1, 5.0)]
+    bad = write_rows(tmp_path / "bad.csv", [("human", 1.0, 0.98, 4.0, "maybe", 1, 0.875, "minetti_alexander")],
+                     header=header)
+    with pytest.raises(csc.CurveDataError, match=f"{bad}:2:usable: expected true or false"):
+        csc.load_curve_rows(bad)
+
+
 def test_figure_and_summary_are_written(tmp_path):
     path = write_rows(tmp_path / "r.csv", [("human", 0.8, 3.0, 1, 0.875, 0.8), ("human", 1.2, 2.8, 1, 0.875, 1.2),
                                            ("lucy", 0.7, 5.5, 1, 0.525, 0.7)])
