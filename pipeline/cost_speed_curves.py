@@ -105,16 +105,22 @@ def froude_number(speed_m_per_s, leg_length_m, gravity_m_per_s2: float = GRAVITY
 
 
 def load_curve_rows(path: str | Path) -> list[dict]:
-    """Read and check a cost-at-speed CSV (the speed grid's ``speed_grid.csv`` or a hand-made one);
-    every problem as ``file:row:column: expected ..., found ...``. Rows the grid marks not usable
-    (``usable`` false: speed not held or walking test failed) are left out, and each row keeps its
-    ``energetics`` model, so the curves are the report's."""
+    """Read and check a cost-at-speed CSV (the speed grid's ``speed_grid.csv`` or a hand-made one):
+    `check_curve_rows` of its rows."""
     path = Path(path)
     try:
         with path.open(newline="", encoding="utf-8") as fh:
             rows = list(csv.DictReader(fh))
     except OSError as exc:
         raise CurveDataError([f"{path}: expected a CSV file, could not read it: {exc}"]) from exc
+    return check_curve_rows(rows, path)
+
+
+def check_curve_rows(rows: Sequence[Mapping], path: str | Path) -> list[dict]:
+    """The rows of a cost-at-speed CSV read from ``path``, checked and parsed for `curve_points`;
+    every problem as ``file:row:column: expected ..., found ...``. Rows the grid marks not usable
+    (``usable`` false: speed not held or walking test failed) are left out, and each row keeps its
+    ``energetics`` model, so the curves are the report's."""
     header = list(rows[0]) if rows else []
     missing = [c for c in CURVE_COLUMNS if c not in header]
     if missing:
@@ -124,7 +130,7 @@ def load_curve_rows(path: str | Path) -> list[dict]:
     if "target_speed_m_per_s" in header:
         numeric.append("target_speed_m_per_s")
     for i, row in enumerate(rows, start=2):
-        usable = (row.get("usable") or "true").strip().lower()
+        usable = ((row["usable"] if "usable" in header else "true") or "").strip().lower()
         if usable not in ("true", "false"):
             problems.append(f"{path}:{i}:usable: expected true or false, found {row['usable']!r}")
         if usable == "false":

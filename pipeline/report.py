@@ -1206,7 +1206,7 @@ def speed_grid_html(points_csv: str | Path | None, figure: str | Path | None) ->
                       "Cost (muscle-only gross) against speed and Froude number: each species searched for the least "
                       "cost at the human's speeds' Froude numbers; points whose speed was held and whose gait passed "
                       "the walking test")
-            + _minima_html(rows)
+            + _minima_html(rows, points_csv)
             + _speed_gait_pattern_html(rows)
             + _table(["species", "target speed (m/s)", "Froude", "speed (m/s)", "off target", "cost (J/(kg m))",
                       "speed held, energy limit reached", "walking test", "on the curve"], table,
@@ -1236,15 +1236,12 @@ def _speed_gait_pattern_html(rows: Sequence[Mapping], human_species: str = "huma
             f"m/s):</p>" + gait_pattern_html(record, analysis_dir))
 
 
-def _minima_html(rows: Sequence[Mapping]) -> str:
-    """Each curve's minimum-cost speed, the human's beside the measured net relation's."""
+def _minima_html(rows: Sequence[Mapping], points_csv: str | Path) -> str:
+    """Each curve's minimum-cost speed, the human's beside the measured net relation's (``rows``:
+    the speed grid's CSV, read from ``points_csv``)."""
     from pipeline import cost_speed_curves as curves
 
-    usable = [{"species": r["species"], "energetics": curves.energetics_of(r),
-               "target_speed_m_per_s": _float(r["target_speed_m_per_s"]), "speed_m_per_s": _float(r["speed_m_per_s"]),
-               "cost_J_per_kg_m": _float(r["cost_J_per_kg_m"]), "leg_length_m": _float(r["leg_length_m"])}
-              for r in rows if r["usable"] == "true"]
-    points = curves.curve_points(usable)
+    points = curves.curve_points(curves.check_curve_rows(rows, points_csv) if rows else [])
     items = []
     for species, energetics in sorted({(p.species, p.energetics) for p in points}):
         found = curves.minimum_cost(points, species, energetics)

@@ -50,10 +50,13 @@ def test_the_grids_csv_reads_back_as_the_reports_curves(tmp_path):
     points = csc.curve_points(csc.load_curve_rows(path))
     assert sorted((p.energetics, p.target_speed_m_per_s, p.n, p.cost_J_per_kg_m) for p in points) == [
         ("minetti_alexander", 1.0, 1, 4.0), ("umberger2003", 1.0, 1, 5.0)]
-    bad = write_rows(tmp_path / "bad.csv", [("human", 1.0, 0.98, 4.0, "maybe", 1, 0.875, "minetti_alexander")],
+    bad = write_rows(tmp_path / "bad.csv", [("human", 1.0, 0.98, 4.0, "maybe", 1, 0.875, "minetti_alexander"),
+                                            ("human", 1.2, 1.18, 4.0, "", 1, 0.875, "minetti_alexander")],
                      header=header)
-    with pytest.raises(csc.CurveDataError, match=f"{bad}:2:usable: expected true or false"):
+    with pytest.raises(csc.CurveDataError) as err:
         csc.load_curve_rows(bad)
+    assert f"{bad}:2:usable: expected true or false" in str(err.value)
+    assert f"{bad}:3:usable: expected true or false, found ''" in str(err.value)
 
 
 def test_figure_and_summary_are_written(tmp_path):
