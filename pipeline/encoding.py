@@ -322,8 +322,38 @@ class GainsEncoding(Encoding):
         return {"genome": load_genome(path).tolist(), "controller": genome_settings(path).get("controller") or {}}
 
 
+class ReflexEncoding(Encoding):
+    """Geyer & Herr 2010's reflex controller (`pipeline.reflex`): x = the components' declared
+    parameters (body units), or those named in ``free`` with the rest fixed at ``fixed``'s values
+    (else their defaults). The pattern generator's genome is unused (zeros) in reflex runs."""
+
+    name = "reflex"
+
+    def __init__(self, morphology=None, free: list | None = None, fixed: dict | None = None):
+        from pipeline.reflex import reflex_parameters
+
+        every = reflex_parameters()
+        self.fixed = {k: float(v) for k, v in (fixed or {}).items()}
+        names = list(free) if free else list(every.names)
+        unknown = sorted((set(names) | set(self.fixed)) - set(every.names))
+        if unknown:
+            raise EncodingError(f"reflex: unknown parameters {', '.join(unknown)}; expected some of "
+                                f"{', '.join(every.names)}")
+        self.parameters = ParameterSet(p for p in every if p.name in names)
+        self.kwargs = {"free": free, "fixed": self.fixed}
+
+    def decode(self, x):
+        return np.zeros(GENES_PER_STATE * N_STATES), {"kind": "reflex", "reflex": {**self.fixed, **self.values(x)}}
+
+    def encode(self, genome, controller=None):
+        recorded = dict((controller or {}).get("reflex") or {})
+        values = {k: float(v) for k, v in recorded.items() if k in self.parameters.names}
+        return np.clip(self.parameters.vector(values), self.parameters.low, self.parameters.high)
+
+
 ENCODINGS = {
     "genome": lambda morphology, **kw: GenomeEncoding(morphology, **kw),
+    "reflex": lambda morphology, **kw: ReflexEncoding(morphology, **kw),
     "servo_all": lambda morphology, **kw: ServoRecipe("servo_all", SERVO_ALL_RANGES, SERVO_ALL_STATES, "all",
                                                       morphology, **kw),
     "servo_heel_toe": lambda morphology, **kw: ServoRecipe("servo_heel_toe", SERVO_HEEL_TOE_RANGES,

@@ -44,6 +44,7 @@ from pipeline.controller import CHANNELS
 from pipeline import controller_layout as layout
 from pipeline.controller_layout import CONTROLLER_LENGTH, feedback_levels, has_feedback_compiled
 from pipeline.morphology import Morphology
+from pipeline import muscle_tendon_model as mtm
 from pipeline.muscle import (MUSCLE_DENSITY_KG_PER_M3, metabolic_power_scalar, tension_scalar,
                              umberger_power_gradient_scalar)
 from pipeline.settings import (ENERGETICS_MODELS, FORMULATIONS,  # noqa: F401 (re-exported: settings live in
@@ -657,6 +658,10 @@ def _body_forces(t, q, qt, ints, floats, controller, out, detail, Jq, Jv, want_j
     _limit_forces(q, qt, floats, njoint, joint_coord, joint_lower, joint_upper, out, Jq, Jv, want_jac)
     _contact_forces(q, qt, floats, origin, angle, ncoord, ncon, seg_parent, seg_coord, contact_seg, contact_local,
                     jac, chain, dv, dn_q, dfr_q, out, detail, Jq, Jv, want_jac)
+    # muscle-tendon units (ModelSettings.muscle_model "muscle_tendon"): their block follows the
+    # controller array; tendon forces at the fibre lengths held over the step, the step's power
+    if controller.shape[0] > CONTROLLER_LENGTH:
+        total_power += mtm.mtu_forces(controller[CONTROLLER_LENGTH:], q, out, Jq, want_jac)
     # the energy coordinate: its generalised force is the metabolic power
     out[ncoord - 1] = total_power
     return total_power
@@ -980,12 +985,17 @@ class BodyModel:
         self.ncoord = ncoord
         # one parameter array [floats, dynamics, controller]; the named arrays are views of it
         nf, nd = len(floats), len(dynamics)
-        self.params = np.concatenate([floats, dynamics, np.zeros(CONTROLLER_LENGTH)])
+        block = self._muscle_tendon_block(morphology, settings)
+        self.params = np.concatenate([floats, dynamics, np.zeros(CONTROLLER_LENGTH), block])
         self.ints = ints
         self.floats = self.params[:nf]
         self.dynamics = self.params[nf:nf + nd]
         # the controller array (pipeline.controller_layout); components write it in place
-        self.controller = self.params[nf + nd:]
+        self.controller = self.params[nf + nd:nf + nd + CONTROLLER_LENGTH]
+        # what the compiled force function reads: the controller, then the muscle-tendon block
+        # (`pipeline.muscle_tendon_model`; empty for the 2003 rigid muscles)
+        self.tail = self.params[nf + nd:]
+        self.mtu = self.params[nf + nd + CONTROLLER_LENGTH:]
         joint_of = {name: j for j, name in enumerate(self.body.joint_names)}
         self._channel_joint = np.array([joint_of[name] for name in CHANNELS], dtype=np.int64)
         self.controller[:] = layout.new_controller(self.body.joint_coord[self._channel_joint],
@@ -1004,6 +1014,24 @@ class BodyModel:
             raise ValueError(f"unknown model formulation {settings.formulation!r}; "
                              f"expected one of {FORMULATIONS}")
         self.mbs.Assemble()
+
+    def _muscle_tendon_block(self, morphology: Morphology, settings: ModelSettings) -> np.ndarray:
+        """The MTU block for ``muscle_model: muscle_tendon`` (else empty); needs the
+        morphology's muscle-tendon tables and the generic_ode2 formulation."""
+        if settings.muscle_model != "muscle_tendon":
+            return np.zeros(0)
+        from pipeline.errors import UserError
+
+        if not morphology.muscle_tendon_units:
+            raise UserError(f"model.muscle_model: 'muscle_tendon' needs muscle_tendon_units.csv and "
+                            f"muscle_tendon_spans.csv in the morphology folder; {morphology.species!r} has none")
+        if settings.formulation != "generic_ode2":
+            raise UserError("model.muscle_model: 'muscle_tendon' needs formulation 'generic_ode2', "
+                            f"found {settings.formulation!r}")
+        body = self.body
+        coord = {name: int(body.joint_coord[j]) for j, name in enumerate(body.joint_names)}
+        sign = {name: float(body.joint_flexion_sign[j]) for j, name in enumerate(body.joint_names)}
+        return mtm.pack_block(morphology, coord, sign, settings.energetics)
 
     def _build_kinematic_tree(self, exu) -> None:
         from exudyn.itemInterface import NodeGenericODE2, ObjectKinematicTree
@@ -1142,7 +1170,7 @@ class BodyModel:
         n = self.ncoord
         f, Jq, Jv = np.zeros(n), np.zeros((n, n)), np.zeros((n, n))
         ode2_derivatives(float(t), np.asarray(q, float), np.asarray(qt, float), self.ints, self.floats,
-                         self.dynamics, self.controller, f, Jq, Jv)
+                         self.dynamics, self.tail, f, Jq, Jv)
         return f, Jq, Jv
 
     def tree_forces(self, q, qt) -> np.ndarray:
@@ -1173,6 +1201,20 @@ class BodyModel:
         q[1] = -points[:, 1].min() - sink
         return q
 
+    def pose_on_floor(self, flexion_rad: dict, trunk_lean_rad: float) -> np.ndarray:
+        """Coordinates with each named joint at its flexion (rad; others 0), the HAT leaning
+        forward by ``trunk_lean_rad`` and the lowest contact point on the floor less the static
+        penetration (as `standing_pose`)."""
+        q = np.zeros(self.ncoord)
+        for j, name in enumerate(self.body.joint_names):
+            q[self.body.joint_coord[j]] = self.body.joint_flexion_sign[j] * float(flexion_rad.get(name, 0.0))
+        q[2] = -trunk_lean_rad  # counter-clockwise = leaning back
+        points = self.contact_positions(q)
+        weight = float(self.body.seg_mass.sum()) * self.settings.gravity_m_per_s2
+        sink = weight / (len(points) * self.settings.contact_stiffness_N_per_m)
+        q[1] = -points[:, 1].min() - sink
+        return q
+
     def positions(self, q, segments, local_points) -> np.ndarray:
         out = np.zeros((len(segments), 2))
         point_positions(np.asarray(q, dtype=float), self.ints, self.floats, np.asarray(segments, dtype=np.int64),
@@ -1188,7 +1230,7 @@ class BodyModel:
         n = max(len(self.body.muscle_names), len(self.body.contact_names))
         det = np.zeros((9, n)) if detail else np.zeros((0, 1))
         power = evaluate_body(float(t), np.asarray(q, float), np.asarray(qt, float), self.ints, self.floats,
-                              self.controller, out, det)
+                              self.tail, out, det)
         return out, det, power
 
     def muscle_lengths(self, q) -> np.ndarray:

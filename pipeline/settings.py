@@ -38,6 +38,8 @@ from pipeline.errors import ProblemsError
 DEFAULT_SOURCE = "default"
 FORMULATIONS = ("kinematic_tree", "generic_ode2")
 ENERGETICS_MODELS = ("minetti_alexander", "umberger2003")  # pipeline.muscle
+MUSCLE_MODELS = ("rigid_2003", "muscle_tendon")
+CONTROLLER_KINDS = ("pattern", "reflex")
 
 
 class SettingsError(ProblemsError):
@@ -119,7 +121,7 @@ def settings_dict(settings) -> dict:
 # the dataclasses
 
 
-_ENERGETICS_FIELDS = ("energetics", "fibre_length_fraction", "fast_twitch_fraction")
+_ENERGETICS_FIELDS = ("energetics", "fibre_length_fraction", "fast_twitch_fraction", "muscle_model")
 
 
 @dataclass(frozen=True)
@@ -156,9 +158,15 @@ class ModelSettings:
     # (fibre + tendon) resting lengths with the metadata's top-level constants (the 2003 human's:
     # 6 lengths/s, 200 kPa); "fibre" = fibre_length_m with the metadata's fibre_convention constants
     muscle_length_convention: str = "whole"
+    # "rigid_2003": the paper's twelve muscle groups, no tendons (pipeline.muscle); "muscle_tendon":
+    # the morphology's muscle-tendon units (Hill fibres in series with elastic tendons, two-joint
+    # muscles; pipeline.muscle_tendon_model), driven by reflexes (ControllerSettings.kind "reflex"),
+    # their energetics on the contractile element
+    muscle_model: str = "rigid_2003"
 
     def __post_init__(self):
         p: list[str] = []
+        _check(p, self.muscle_model in MUSCLE_MODELS, "muscle_model", f"one of {MUSCLE_MODELS}", self.muscle_model)
         _check(p, self.formulation in FORMULATIONS, "formulation", f"one of {FORMULATIONS}", self.formulation)
         _check(p, self.muscle_length_convention in ("whole", "fibre"), "muscle_length_convention",
                "one of ('whole', 'fibre')", self.muscle_length_convention)
@@ -210,6 +218,11 @@ class ControllerSettings:
     # placement gain are dimensionless (pipeline.components: units of sqrt(L/g), m g L per
     # rad per joint strength, sqrt(g L)), so one gait means the same in every body
     scaling: str = "none"
+    # "pattern": the 2003 pattern generator (and the feedback options above); "reflex": Geyer &
+    # Herr 2010's reflexes on muscle-tendon units (needs model.muscle_model "muscle_tendon"), their
+    # parameters in ``reflex`` ({name: value}, pipeline.reflex.reflex_parameters; missing: defaults)
+    kind: str = "pattern"
+    reflex: dict = field(default_factory=dict)
 
     @property
     def servo(self) -> bool:
@@ -218,6 +231,8 @@ class ControllerSettings:
 
     def __post_init__(self):
         p: list[str] = []  # every problem, raised together
+        if self.kind not in CONTROLLER_KINDS:
+            p.append(f"kind: expected one of {CONTROLLER_KINDS}, found {self.kind!r}")
         if self.scaling not in ("none", "body"):
             p.append(f"scaling: expected 'none' or 'body', found {self.scaling!r}")
         if self.duration_mode not in ("literal", "bounded"):
@@ -246,7 +261,12 @@ class ControllerSettings:
             raise SettingsError(p)
 
     def as_dict(self) -> dict:
-        return asdict(self)
+        """Every field, except ``kind`` and ``reflex`` while at their defaults (identities of
+        results made before the reflex controller existed are kept)."""
+        out = asdict(self)
+        if self.kind == "pattern" and not self.reflex:
+            del out["kind"], out["reflex"]
+        return out
 
     @classmethod
     def from_dict(cls, data: Mapping | None, where: str = "controller") -> "ControllerSettings":
@@ -295,6 +315,7 @@ class SimulationSettings:
     def as_dict(self) -> dict:
         out = asdict(self)
         out["model"] = self.model.as_dict()  # its energetics fields only when not at their defaults
+        out["controller"] = self.controller.as_dict()
         return out
 
     @classmethod

@@ -239,6 +239,7 @@ class Simulator:
         self.mbs = self.model.mbs
         self._state = None
         self._step_state = new_step_state()
+        self._reflex = None
         self.mbs.SetPreStepUserFunction(self._make_pre_step())
 
     # --- the per-step check (the only Python run each step)
@@ -261,6 +262,8 @@ class Simulator:
             if flags & STOP_DIVERGED:
                 self._state["stop_reason"] = "diverged"
                 return False
+            if self._reflex is not None:
+                self._reflex.step(step[S_T], t_end, q, qt)
             if self._slow_pre_step:
                 self._feedback_and_record(flags, step[S_T], q, qt)
             if flags & STOP:
@@ -286,7 +289,8 @@ class Simulator:
             layout.hold_state(controller, swapped_levels(self._levels, state, swapped))
             st["state"] = (state + 1, swapped)
         if self._recording is not None and t >= st["next_output"] - 1e-12:
-            self._recording.append((t, q.copy(), qt.copy(), st["state"], controller.copy()))
+            state = st["state"] if self._reflex is None else self._reflex.phases()
+            self._recording.append((t, q.copy(), qt.copy(), state, controller.copy(), self.model.mtu.copy()))
             st["next_output"] += 1.0 / self.settings.output_rate_Hz
 
     def _fallen(self, q) -> bool:
@@ -308,6 +312,7 @@ class Simulator:
         cs = self.settings.controller if controller is None else controller
         controller_array = self.model.controller
         pack_controller(controller_array, genome, cs, self.body_scale)  # checks the genome
+        self._reflex = self._start_reflex(cs)
         # the packed schedule (servo targets in rad on servoed channels), for the heel-strike
         # schedule and the trajectory's state column
         self._levels = layout.view(controller_array, "levels").reshape(N_STATES, len(CHANNELS)).copy()
@@ -371,7 +376,47 @@ class Simulator:
         self._recording = None
         return evaluation, {"time_s": np.array([s[0] for s in samples]), "q": np.array([s[1] for s in samples]),
                             "qt": np.array([s[2] for s in samples]), "state": [s[3] for s in samples],
-                            "controller": np.array([s[4] for s in samples])}
+                            "controller": np.array([s[4] for s in samples]),
+                            "muscle_tendon": np.array([s[5] for s in samples])}
+
+    def _start_reflex(self, cs):
+        """For a reflex controller (``kind: reflex``): set the run's initial state and return the
+        per-step `pipeline.reflex_run.ReflexRun`; None for the pattern generator."""
+        if cs.kind != "reflex":
+            if self.settings.model.muscle_model == "muscle_tendon":
+                raise ValueError("model.muscle_model 'muscle_tendon' is driven by reflexes: "
+                                 "controller.kind must be 'reflex'")
+            return None
+        from pipeline.reflex_run import ReflexRun
+
+        if self.settings.model.muscle_model != "muscle_tendon":
+            raise ValueError("controller.kind 'reflex' needs model.muscle_model 'muscle_tendon'")
+        # the pattern generator stays silent: no levels, unit durations (no zero-length period)
+        layout.view(self.model.controller, "levels")[:] = 0.0
+        layout.view(self.model.controller, "durations_s")[:] = 1.0
+        run = ReflexRun(self, cs.reflex)
+        run.set_initial_state()
+        return run
+
+    def _reflex_columns(self, block, recorded) -> dict:
+        """A sample's muscle-tendon columns (`pipeline.trajectory.MTU_QUANTITIES`) and leg phases."""
+        from pipeline import muscle_tendon_model as mtm
+        from pipeline.reflex import PHASES
+        from pipeline.trajectory import MTU_QUANTITIES
+
+        state = mtm.state_view(block)
+        fields = (mtm.X_EXC, mtm.X_ACT, mtm.X_FORCE, mtm.X_LCE, mtm.X_VCE, mtm.X_LMTU, mtm.X_POWER)
+        row = {}
+        for i, unit in enumerate(self.morphology.muscle_tendon_units):
+            for quantity, f in zip(MTU_QUANTITIES, fields):
+                row[muscle_column(unit.name, quantity)] = state[i, f]
+        glob = mtm.global_view(block)
+        for name, f in (("maintenance", mtm.G_E_MAINTENANCE), ("shortening", mtm.G_E_SHORTENING),
+                        ("work", mtm.G_E_WORK), ("other_model", mtm.G_E_OTHER)):
+            row[f"muscle_energy_{name}_J"] = glob[f]
+        if recorded is not None and len(recorded) > 2:
+            row["right_phase"], row["left_phase"] = PHASES[recorded[2]], PHASES[recorded[3]]
+        return row
 
     def _window_start(self) -> dict:
         """The marked window start of the last run (`Evaluation`'s ``window_start_*``)."""
@@ -406,7 +451,7 @@ class Simulator:
         held = samples["controller"]
         for i, (t, q, qt, recorded) in enumerate(zip(samples["time_s"], samples["q"], samples["qt"], states)):
             row = {"time_s": t}
-            state, swapped = recorded if recorded is not None else controller.state_at(t)
+            state, swapped = recorded[:2] if recorded is not None else controller.state_at(t)
             row["state"] = state
             row["swapped"] = int(swapped)
             row["hat_x_m"], row["hat_y_m"], row["hat_angle_rad"] = q[0], q[1], q[2]
@@ -418,6 +463,9 @@ class Simulator:
                 row[x_column], row[y_column] = p
             row["com_x_m"], row["com_y_m"] = model.centre_of_mass(q)
             model.controller[:] = held[i]
+            if model.mtu.size:
+                model.mtu[:] = samples["muscle_tendon"][i]
+                row.update(self._reflex_columns(samples["muscle_tendon"][i], recorded))
             _, det, power = model.forces(t, q, qt)
             for m, name in enumerate(body.muscle_names):
                 for k, quantity in enumerate(MUSCLE_QUANTITIES):  # rows 0..3 of the force details

@@ -21,6 +21,11 @@ MUSCLES = tuple(f"{side}_{kind}_{action}" for side in SIDES for kind in ("hip", 
                 for action in ("extensor", "flexor"))
 MUSCLE_QUANTITIES = ("activation", "tension_N", "power_W", "length_m")
 CONTACT_QUANTITIES = ("normal_force_N", "friction_force_N")
+# muscle-tendon units (ModelSettings.muscle_model "muscle_tendon"): per unit ``<unit>_<quantity>``, plus
+# the Umberger energy by part so far (``muscle_energy_{maintenance,shortening,work,other_model}_J``, the last
+# the energetics model not driving the run) and each leg's reflex phase (``right_phase``, ``left_phase``)
+MTU_QUANTITIES = ("excitation", "activation", "force_N", "fibre_length_m", "fibre_shortening_velocity_m_per_s",
+                  "mtu_length_m", "power_W")
 HEADER_COLUMNS = ("time_s", "state", "swapped", "hat_x_m", "hat_y_m", "hat_angle_rad")
 COM_COLUMNS = ("com_x_m", "com_y_m")
 ENERGY_COLUMNS = ("metabolic_power_W", "metabolic_energy_J")
