@@ -353,7 +353,6 @@ class ReflexEncoding(Encoding):
 
 ENCODINGS = {
     "genome": lambda morphology, **kw: GenomeEncoding(morphology, **kw),
-    "reflex": lambda morphology, **kw: ReflexEncoding(morphology, **kw),
     "servo_all": lambda morphology, **kw: ServoRecipe("servo_all", SERVO_ALL_RANGES, SERVO_ALL_STATES, "all",
                                                       morphology, **kw),
     "servo_heel_toe": lambda morphology, **kw: ServoRecipe("servo_heel_toe", SERVO_HEEL_TOE_RANGES,
@@ -361,6 +360,7 @@ ENCODINGS = {
     "servo_hips": lambda morphology, **kw: ServoRecipe("servo_hips", SERVO_HIPS_RANGES, SERVO_HIPS_STATES, "hips",
                                                        morphology, **kw),
     "gains": lambda morphology, **kw: GainsEncoding(morphology, **kw),
+    "reflex": lambda morphology, **kw: ReflexEncoding(morphology, **kw),
 }
 
 

@@ -29,7 +29,7 @@ def human():
 
 
 def test_the_registry_names_every_encoding_and_refuses_others(human):
-    assert set(ENCODINGS) == {"genome", "servo_all", "servo_heel_toe", "servo_hips", "gains"}
+    assert set(ENCODINGS) == {"genome", "servo_all", "servo_heel_toe", "servo_hips", "gains", "reflex"}
     with pytest.raises(EncodingError, match="expected one of genome, servo_all"):
         make_encoding("servo", human)
     with pytest.raises(EncodingError, match="fixed genome"):
