@@ -467,7 +467,8 @@ class Simulator:
                 model.mtu[:] = samples["muscle_tendon"][i]
                 row.update(self._reflex_columns(samples["muscle_tendon"][i], recorded))
             _, det, power = model.forces(t, q, qt)
-            for m, name in enumerate(body.muscle_names):
+            # the 2003 rigid muscles (silent, and not written, when muscle-tendon units drive the body)
+            for m, name in enumerate(() if model.mtu.size else body.muscle_names):
                 for k, quantity in enumerate(MUSCLE_QUANTITIES):  # rows 0..3 of the force details
                     row[muscle_column(name, quantity)] = det[k, m]
             for c, name in enumerate(body.contact_names):
