@@ -682,6 +682,23 @@ def evaluate_body(t, q, qt, ints, floats, controller, out, detail):
 
 
 @njit(cache=True)
+def contact_detail(q, qt, ints, floats, detail):
+    """Each contact point's normal and friction force (N) and position (m) into ``detail`` rows
+    5–8 (as `evaluate_body`'s), without the muscles: the reflexes' load sensors."""
+    (nseg, ncoord, nmus, npath, ncon, njoint, seg_parent, seg_coord, path_seg, muscle_start,
+     muscle_channel, contact_seg, joint_coord, seg_offset, seg_chain, path_local, muscle_sign,
+     muscle_T0, muscle_vmax, contact_local, joint_lower, joint_upper) = _unpack(ints, floats)
+    origin = np.empty((nseg, 2))
+    angle = np.empty(nseg)
+    segment_frames(q, seg_parent, seg_coord, seg_offset, origin, angle)
+    jac, grad, pts, chain, pj, hess, hqt, dv, dn_q, dfr_q = _scratch(ncoord, nseg, False)
+    out = np.zeros(ncoord)
+    none = np.empty((1, 1))
+    _contact_forces(q, qt, floats, origin, angle, ncoord, ncon, seg_parent, seg_coord, contact_seg, contact_local,
+                    jac, chain, dv, dn_q, dfr_q, out, detail, none, none, False)
+
+
+@njit(cache=True)
 def point_positions(q, ints, floats, segs, locals_, out):
     """Model-frame positions (n, 2) of points ``locals_`` fixed on segments ``segs``."""
     (nseg, ncoord, nmus, npath, ncon, njoint, seg_parent, seg_coord, path_seg, muscle_start,

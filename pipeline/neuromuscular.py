@@ -11,7 +11,7 @@ from numba import njit
 from pipeline import muscle_tendon_model as mtm
 from pipeline import reflex
 from pipeline.controller_layout import CONTROLLER_LENGTH
-from pipeline.model import evaluate_body
+from pipeline.model import contact_detail
 
 # `gather_sensors`' constants: body weight (N), leg length (m), the knees' coordinates and flexion signs
 (C_WEIGHT, C_LEG, C_KNEE_COORD, C_KNEE_SIGN) = (0, 1, 2, 4)
@@ -21,10 +21,9 @@ CONSTANTS = 6
 @njit(cache=True)
 def gather_sensors(q, qt, ints, floats, tail, detail, contact_side, constants, unit_group, unit_side, sensors):
     """Every leg's sensors (`pipeline.reflex.SENSORS`) at (q, q̇) into ``sensors`` (2, SENSORS):
-    the contact forces from the force function's detail rows, the MTUs' forces and fibre
+    the contact forces (`pipeline.model.contact_detail`), the MTUs' forces and fibre
     lengths from the block's state (this step's start)."""
-    out = np.zeros(q.shape[0])
-    evaluate_body(0.0, q, qt, ints, floats, tail, out, detail)
+    contact_detail(q, qt, ints, floats, detail)
     sensors[:, :] = 0.0
     foot_x = np.zeros(2)
     count = np.zeros(2)
