@@ -20,7 +20,9 @@ speeds in √(g L) — and packs them into the compiled law's gain array (`GAINS
 - `SwingReflexes`: HFL = S0 + G_HFL [l_HFL − l_off]₊ − G_HAMHFL [l_HAM − l_off,HAM]₊ +
   k_lean (θ_takeoff − θ_ref); HAM = S0 + G_HAM F_HAM; GLU = S0 + G_GLU F_GLU.
 - `NeuralDelays`: the ankle's (SOL, GAS, TA), knee's (VAS, knee angle) and hip's (hip
-  muscles, trunk, load) sensor delays (s): 20, 10 and 5 ms, fixed (physiological, not scaled).
+  muscles, trunk, load) sensor delays (s): 20, 10 and 5 ms (physiological, not scaled), read
+  from the ring buffer by linear interpolation between steps, so a delay is the same at any
+  solver step (the walking test halves it).
 - `StartState`: the run's initial pose and forward speed (GH start walking from 1.3 m/s).
 
 Sensors are pushed every step into one ring buffer (`SENSORS` per leg), read back delayed;
@@ -280,9 +282,9 @@ def pack_gains(values: dict, units: BodyUnits) -> np.ndarray:
 def new_reflex_state(delays_s, step_s: float) -> np.ndarray:
     """A fresh run state (both legs in early stance) for delays (s) at solver step ``step_s``."""
     r = np.zeros(RSTATE_LENGTH)
-    steps = [max(0, int(round(d / step_s))) for d in delays_s]
+    steps = [max(0.0, d / step_s) for d in delays_s]  # fractional: read back by linear interpolation
     r[R_DELAY:R_DELAY + 3] = steps
-    r[R_SLOTS] = max(steps) + 1
+    r[R_SLOTS] = int(math.ceil(max(steps))) + 2
     r[R_T_START] = -1.0
     return r
 
@@ -403,8 +405,10 @@ def reflex_excitations(rstate, buffer, sensors, gains, unit_group, unit_side, ex
     per_group = np.empty((2, 7))
     for leg in range(2):
         for s in range(SENSORS):
-            d = int(rstate[R_DELAY + SENSOR_DELAY_CLASS[s]])
-            delayed[s] = buffer[(slot - d) % slots, leg, s]
+            d = rstate[R_DELAY + SENSOR_DELAY_CLASS[s]]
+            k = int(math.floor(d))
+            w = d - k  # the same delay in seconds at any solver step
+            delayed[s] = (1.0 - w) * buffer[(slot - k) % slots, leg, s] + w * buffer[(slot - k - 1) % slots, leg, s]
         phase = int(rstate[R_PHASE + leg])
         if phase < SWING:
             _stance_laws(delayed, phase, gains, per_group[leg])
