@@ -46,9 +46,10 @@ STATE_FIELDS = 9
 SAVED_FIELDS = 2  # l_CE, activation at the last step start
 # global: the step the state belongs to, the total power (W) of the chosen and the other
 # energetics, energy (J) by part: activation-maintenance, shortening, work, other model's total
+# and the last step's power by part (W), to take back a retried step
 (G_T_START, G_T_END, G_POWER, G_POWER_OTHER, G_E_MAINTENANCE, G_E_SHORTENING, G_E_WORK, G_E_OTHER,
- G_E_TOTAL) = range(9)
-GLOBAL_FIELDS = 9
+ G_E_TOTAL, G_P_MAINTENANCE, G_P_SHORTENING, G_P_WORK) = range(12)
+GLOBAL_FIELDS = 12
 
 GROUPS = ("hip_flexor", "gluteus", "hamstrings", "vasti", "gastrocnemius", "soleus", "tibialis_anterior")
 SIDES = ("right", "left")
@@ -219,6 +220,9 @@ def begin_step(block, t_start, t_end) -> bool:
         dt_old = block[glob + G_T_END] - t_start
         block[glob + G_E_TOTAL] -= block[glob + G_POWER] * dt_old
         block[glob + G_E_OTHER] -= block[glob + G_POWER_OTHER] * dt_old
+        block[glob + G_E_MAINTENANCE] -= block[glob + G_P_MAINTENANCE] * dt_old
+        block[glob + G_E_SHORTENING] -= block[glob + G_P_SHORTENING] * dt_old
+        block[glob + G_E_WORK] -= block[glob + G_P_WORK] * dt_old
     for i in range(n):
         x = state + i * STATE_FIELDS
         s = saved + i * SAVED_FIELDS
@@ -281,6 +285,9 @@ def advance_units(block, q, qt, excitation, dt):
     block[glob + G_E_TOTAL] += total * dt
     block[glob + G_E_OTHER] += other * dt
     # the parts are Umberger's (whatever model drives the energy): the report's cost split
+    block[glob + G_P_MAINTENANCE] = e_am
+    block[glob + G_P_SHORTENING] = e_s
+    block[glob + G_P_WORK] = e_w
     block[glob + G_E_MAINTENANCE] += e_am * dt
     block[glob + G_E_SHORTENING] += e_s * dt
     block[glob + G_E_WORK] += e_w * dt

@@ -173,7 +173,7 @@ class TrunkBalance(Component):
     def pack(self, values, units, gains):
         v = self.own(values)
         gains[G["kp"]] = v["kp"]
-        gains[G["kd"]] = v["kd"] / units.time_s  # per rad/s
+        gains[G["kd"]] = v["kd"] * units.time_s  # per rad/s: k_d = k̃_d sqrt(L/g)
         gains[G["lean_ref_rad"]] = math.radians(v["lean_ref_deg"])
         gains[G["balance_s0"]] = v["balance_s0"]
         gains[G["load_scaled"]] = v["load_scaled"]

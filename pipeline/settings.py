@@ -309,6 +309,12 @@ class SimulationSettings:
         for name in ("energy_limit_J_per_kg", "time_limit_sqrt_L_over_g"):
             value = getattr(self, name)
             _check(p, value is None or (_is_number(value) and value > 0), name, "null or a number > 0", value)
+        reflex_model = isinstance(self.model, ModelSettings) and self.model.muscle_model == "muscle_tendon"
+        reflex_control = isinstance(self.controller, ControllerSettings) and self.controller.kind == "reflex"
+        if reflex_model != reflex_control:
+            p.append("model.muscle_model, controller.kind: the muscle-tendon units are driven by reflexes; expected "
+                     "'muscle_tendon' with 'reflex' or 'rigid_2003' with 'pattern', found "
+                     f"{self.model.muscle_model!r} with {self.controller.kind!r}")
         if p:
             raise SettingsError(p)
 

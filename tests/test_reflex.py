@@ -495,12 +495,15 @@ def test_default_settings_dict_has_no_kind_or_muscle_model_so_old_identities_hol
 
 
 def test_muscle_tendon_model_with_the_pattern_generator_is_a_clear_error():
-    sim = Simulator(HUMAN_DIR, SimulationSettings(model=ModelSettings(muscle_model="muscle_tendon"), time_limit_s=0.1))
-    with pytest.raises(ValueError, match="kind must be 'reflex'"):
-        sim.run(np.zeros(35))
-    rigid = Simulator(HUMAN_DIR, SimulationSettings(controller=ControllerSettings(kind="reflex"), time_limit_s=0.1))
+    # in the settings themselves (a SettingsError the CLI reports, naming both keys) ...
+    with pytest.raises(SettingsError, match="muscle_model, controller.kind"):
+        SimulationSettings(model=ModelSettings(muscle_model="muscle_tendon"), time_limit_s=0.1)
+    with pytest.raises(SettingsError, match="'rigid_2003' with 'reflex'"):
+        SimulationSettings(controller=ControllerSettings(kind="reflex"), time_limit_s=0.1)
+    # ... and at run time, for a controller handed to run() that does not fit the model
+    sim = Simulator(HUMAN_DIR, SimulationSettings(time_limit_s=0.1))
     with pytest.raises(ValueError, match="muscle_tendon"):
-        rigid.run(np.zeros(35))
+        sim.run(np.zeros(35), controller=ControllerSettings(kind="reflex"))
 
 
 @pytest.fixture(scope="module")
