@@ -26,6 +26,7 @@ import pandas as pd
 
 from pipeline.constants import GRAVITY_M_PER_S2
 from pipeline.morphology import Morphology, MorphologyError, Muscle, load_morphology, standing_origins_m, _descends_from, _model_xy
+from pipeline.morphology import mtu_length_m, mtu_moment_arms_m
 
 WEAK_RATIO = 0.5  # flag a strength or speed below half (or above twice) the human's
 HUMAN_DIR = Path(__file__).resolve().parents[1] / "morphologies" / "human"
@@ -146,6 +147,30 @@ def standing_check(morphology: Morphology, flexion_rad: dict | None = None) -> l
                  f"{toe - com_x:+.3f} m behind the toe", "available_N_m": None,
                  "fraction_of_available": None, "inside_feet": heel <= com_x <= toe})
     return rows
+
+
+# ---------------------------------------------------------------------------------------
+# muscle-tendon units (Geyer & Herr 2010) in the standing pose
+
+
+def mtu_standing_table(morphology: Morphology, side: str = "right") -> pd.DataFrame:
+    """One row per span of one leg's muscle-tendon units in the standing pose (every flexion 0): the unit's
+    length (m), its fibre length with the tendon at slack, (l_MTU − l_slack) / cos(pennation), in optimal
+    fibre lengths, the span's dl/dθ (m/rad; a flexor's is negative) and the flexion torque at F_max,
+    −F_max dl/dθ (N m). Empty for a morphology without muscle_tendon_units (the loader rejects units whose
+    standing fibre is outside 0.4-1.6 l_opt or whose span pulls against its action)."""
+    rows = []
+    for unit in (u for u in morphology.muscle_tendon_units if u.side == side):
+        straight = {s.joint: 0.0 for s in unit.spans}
+        length = mtu_length_m(unit, straight)
+        fibre = (length - unit.tendon_slack_length_m) / unit.cos_pennation / unit.optimal_fibre_length_m
+        for span in unit.spans:
+            rate = mtu_moment_arms_m(unit, straight)[span.joint]
+            rows.append({"muscle": unit.name, "joint": span.joint, "action": span.action, "mtu_length_m": length,
+                         "fibre_per_optimal_slack_tendon": fibre, "dl_dtheta_m": rate,
+                         "flexion_torque_at_fmax_N_m": -unit.max_isometric_force_N * rate})
+    return pd.DataFrame(rows, columns=["muscle", "joint", "action", "mtu_length_m", "fibre_per_optimal_slack_tendon",
+                                       "dl_dtheta_m", "flexion_torque_at_fmax_N_m"])
 
 
 # ---------------------------------------------------------------------------------------

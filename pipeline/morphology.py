@@ -8,6 +8,10 @@ A morphology folder holds five CSV tables and a metadata file (see `morphologies
 - ``muscle_paths.csv`` origin, via points and insertion of each muscle, in segment frames
 - ``contacts.csv``     foot-ground contact points
 - ``metadata.yaml``    species, specimen, body mass, muscle constants, sources
+- optional, both or neither: ``muscle_tendon_units.csv`` (Geyer & Herr 2010 muscle-tendon units:
+  F_max, l_opt, l_slack, pennation, vmax with their ranges) and ``muscle_tendon_spans.csv`` (the
+  joints each crosses: moment arm r0, cosine or constant arm, reference angle, rho), loaded as
+  `Morphology.muscle_tendon_units`; `mtu_length_m` and `mtu_moment_arms_m` give their geometry
 
 Frames: each segment's origin is its proximal joint (the root's is the hip); in the standing
 pose ``x_distal`` points down the limb and ``y_anterior`` forward. Tables carry units in their
@@ -150,6 +154,101 @@ class ContactPoint:
 
 
 @dataclass(frozen=True)
+class MuscleJointSpan:
+    """One joint a muscle-tendon unit crosses (Geyer & Herr 2010 geometry); angles are flexion, rad.
+
+    ``action`` is the unit's action at this joint: a flexor shortens as the joint flexes (ankle
+    flexion = plantarflexion). ``arm_model`` "cosine": moment arm r0 cos(θ − θ_max), θ_max =
+    ``max_arm_flexion_rad``; "constant": r0 (``max_arm_flexion_rad`` None). At
+    ``reference_flexion_rad`` the span adds nothing to the unit's length; ``length_factor`` is GH's ρ.
+    """
+
+    joint: str
+    action: str  # "extensor" or "flexor"
+    moment_arm_m: float  # r0
+    arm_model: str  # "constant" or "cosine"
+    max_arm_flexion_rad: float | None
+    reference_flexion_rad: float
+    length_factor: float  # rho
+    source: str = ""
+
+    @property
+    def sign(self) -> float:
+        """+1 for an extensor (lengthens as the joint flexes), −1 for a flexor."""
+        return 1.0 if self.action == "extensor" else -1.0
+
+
+@dataclass(frozen=True)
+class MuscleTendonUnit:
+    """A Hill-type muscle with a series-elastic tendon (Geyer & Herr 2010), crossing one or two joints.
+
+    Its length is ``mtu_length_m``: l_opt cos(pennation) + l_slack at every span's reference
+    flexion, plus each span's length change. ``ranges`` maps a field name (``max_isometric_force_N``,
+    ``optimal_fibre_length_m``, ``tendon_slack_length_m``, ``pennation_rad``, ``vmax_lengths_per_s``)
+    to its (low, high) in SI units."""
+
+    name: str
+    side: str
+    group: str  # one of MTU_GROUPS
+    max_isometric_force_N: float
+    optimal_fibre_length_m: float
+    tendon_slack_length_m: float
+    pennation_rad: float
+    vmax_lengths_per_s: float  # optimal fibre lengths per second
+    fast_twitch_fraction: float
+    spans: tuple[MuscleJointSpan, ...]
+    ranges: dict = field(default_factory=dict, compare=False, hash=False)
+    source: str = ""
+
+    @property
+    def cos_pennation(self) -> float:
+        return math.cos(self.pennation_rad)
+
+    @property
+    def reference_length_m(self) -> float:
+        """MTU length with every span at its reference flexion: l_opt cos(pennation) + l_slack, m."""
+        return self.optimal_fibre_length_m * self.cos_pennation + self.tendon_slack_length_m
+
+
+def _span_flexion_rad(joint: str, flexion_rad: dict) -> float:
+    """The flexion of ``joint`` from a dict keyed by joint name ('right_knee') or, failing that, kind ('knee')."""
+    if joint in flexion_rad:
+        return float(flexion_rad[joint])
+    kind = joint.split("_", 1)[-1]
+    if kind in flexion_rad:
+        return float(flexion_rad[kind])
+    raise KeyError(f"no flexion angle for '{joint}': give it by joint name ('{joint}') or kind ('{kind}')")
+
+
+def _span_length_change_m(span: MuscleJointSpan, theta: float) -> float:
+    """s ρ r0 [sin(θ − θ_max) − sin(θ_ref − θ_max)] (cosine arm) or s ρ r0 (θ − θ_ref) (constant arm), m."""
+    k = span.sign * span.length_factor * span.moment_arm_m
+    if span.arm_model == "cosine":
+        top = span.max_arm_flexion_rad
+        return k * (math.sin(theta - top) - math.sin(span.reference_flexion_rad - top))
+    return k * (theta - span.reference_flexion_rad)
+
+
+def _span_length_rate_m(span: MuscleJointSpan, theta: float) -> float:
+    """dl/dθ of one span: s ρ r0 cos(θ − θ_max) (cosine arm) or s ρ r0 (constant arm), m per rad."""
+    k = span.sign * span.length_factor * span.moment_arm_m
+    return k * math.cos(theta - span.max_arm_flexion_rad) if span.arm_model == "cosine" else k
+
+
+def mtu_length_m(unit: MuscleTendonUnit, flexion_rad: dict[str, float]) -> float:
+    """Muscle-tendon length (m) at the joints' flexion angles (rad; 0 standing, flexion positive),
+    ``flexion_rad`` keyed by joint name or kind: l_opt cos(pennation) + l_slack + Σ spans."""
+    return unit.reference_length_m + sum(_span_length_change_m(s, _span_flexion_rad(s.joint, flexion_rad))
+                                         for s in unit.spans)
+
+
+def mtu_moment_arms_m(unit: MuscleTendonUnit, flexion_rad: dict[str, float]) -> dict[str, float]:
+    """{joint name: dl_MTU/dθ (m per rad)} at the given flexion; a flexor's is negative. The joint
+    torque in the flexion sense is −F × dl/dθ (so it carries ρ; see morphologies/README.md)."""
+    return {s.joint: _span_length_rate_m(s, _span_flexion_rad(s.joint, flexion_rad)) for s in unit.spans}
+
+
+@dataclass(frozen=True)
 class Morphology:
     """A validated species body: segments, joints, muscles and contacts in SI units."""
 
@@ -187,6 +286,8 @@ class Morphology:
                                        compare=False, hash=False)
     # uncertain values: {(file, row name, column): (low, high, source)}; metadata keys under ("metadata.yaml", "", key)
     ranges: dict = field(default_factory=dict, compare=False, hash=False)
+    # muscle-tendon units (Geyer & Herr 2010) of the optional muscle_tendon_units.csv / _spans.csv; () without them
+    muscle_tendon_units: tuple[MuscleTendonUnit, ...] = ()
 
     def muscle_constants(self, convention: str = "whole") -> tuple[float, float]:
         """(specific tension N/m², vmax in resting lengths/s) under a muscle length convention.
@@ -930,6 +1031,240 @@ def _check_extras(st: _Loading) -> None:
     st.ranges, st.standing = ranges, standing
 
 
+# ---------------------------------------------------------------------------------------
+# Muscle-tendon units (Geyer & Herr 2010): the optional muscle_tendon_units.csv and muscle_tendon_spans.csv
+
+MTU_FILES = ("muscle_tendon_units.csv", "muscle_tendon_spans.csv")
+MTU_GROUPS = ("hip_flexor", "gluteus", "hamstrings", "vasti", "gastrocnemius", "soleus", "tibialis_anterior")
+ARM_MODELS = ("constant", "cosine")
+# columns with a required value, _low and _high; the dataclass field each becomes (degrees -> radians)
+MTU_RANGED = {"max_isometric_force_N": "max_isometric_force_N", "optimal_fibre_length_m": "optimal_fibre_length_m",
+              "tendon_slack_length_m": "tendon_slack_length_m", "pennation_deg": "pennation_rad",
+              "vmax_lengths_per_s": "vmax_lengths_per_s"}
+MTU_COLUMNS = (["muscle", "side", "group"] + [c + s for c in MTU_RANGED for s in ("", "_low", "_high")]
+               + ["fast_twitch_fraction", "range_source", "source"])
+MTU_SPAN_COLUMNS = ["muscle", "joint", "action", "moment_arm_m", "arm_model", "max_arm_flexion_deg",
+                    "reference_flexion_deg", "length_factor", "source"]
+NUMERIC_COLUMNS[MTU_FILES[0]] = [c + s for c in MTU_RANGED for s in ("", "_low", "_high")] + ["fast_twitch_fraction"]
+NUMERIC_COLUMNS[MTU_FILES[1]] = ["moment_arm_m", "max_arm_flexion_deg", "reference_flexion_deg", "length_factor"]
+MAX_PENNATION_DEG = 60.0  # pennation in [0, 60) deg
+STANDING_FIBRE_RANGE = (0.4, 1.6)  # standing fibre length with the tendon at slack, in l_opt
+
+
+def _mtu_numbers(table: "_Table", row: int, v: dict) -> dict | None:
+    """A unit row's ranged values {column: (value, low, high)} in table units, each checked (positive, or a
+    pennation in [0, 60) deg) and inside its own [low, high]; None if any is bad (each reported)."""
+    out, ok = {}, True
+    for c in MTU_RANGED:
+        pennation = c == "pennation_deg"
+        triple = []
+        for col in (c, c + "_low", c + "_high"):
+            x = table.number(row, v, col, positive=not pennation, minimum=0.0 if pennation else None)
+            if x is not None and pennation and x >= MAX_PENNATION_DEG:
+                table.err(row, col, f"expected a pennation angle in degrees, 0 <= angle < {MAX_PENNATION_DEG:g}, "
+                          f"found {x:g}")
+                x = None
+            triple.append(x)
+        value, lo, hi = triple
+        if None in triple:
+            ok = False
+        elif lo > hi:
+            table.err(row, c + "_low", f"expected {c}_low <= {c}_high, found {lo:g} > {hi:g}")
+            ok = False
+        elif not lo <= value <= hi:
+            table.err(row, c, f"expected a value inside its range [{lo:g}, {hi:g}] ({c}_low, {c}_high), "
+                      f"found {value:g}")
+            ok = False
+        else:
+            out[c] = (value, lo, hi)
+    return out if ok else None
+
+
+def _check_mtu_columns(table: "_Table", required: list[str]) -> None:
+    """No column beyond ``required`` and ``derived`` (reported once every required column is there; a missing
+    one is reported by `_Table` with the header)."""
+    if not table.path.is_file():
+        return
+    with open(table.path, newline="", encoding="utf-8-sig") as handle:
+        header = [h.strip() for h in next(csv.reader(handle), [])]
+    allowed = required + ["derived"]
+    if any(c not in header for c in required):
+        return
+    for c in header:
+        if c not in allowed:
+            table.err(1, c, f"expected only the columns {', '.join(allowed)}, found an unknown column '{c}'"
+                      f"{did_you_mean(c, allowed)}")
+
+
+def _load_mtu_units(st: _Loading) -> None:
+    """muscle_tendon_units.csv (with muscle_tendon_spans.csv, or neither): typed rows, sides, groups and ranges."""
+    st.mtu_table, st.mtu_rows, st.mtu_parsed, st.mtu_units = None, {}, {}, {}
+    present = [(st.folder / f).is_file() for f in MTU_FILES]
+    if not any(present):
+        return
+    if not all(present):
+        have, lack = MTU_FILES if present[0] else MTU_FILES[::-1]
+        st.problems.append(f"{st.folder / lack}: file missing; expected it beside {have} (the two muscle-tendon "
+                           f"tables come together, or neither)")
+        return
+    table = st.mtu_table = _Table(st.folder, MTU_FILES[0], MTU_COLUMNS, st.problems)
+    _check_mtu_columns(table, MTU_COLUMNS)
+    for row, v in table.rows:
+        table.unique(row, v, "muscle", st.mtu_rows)
+        name = table.text(row, v, "muscle")
+        side = table.text(row, v, "side", allowed=SIDES)
+        group = table.text(row, v, "group", allowed=MTU_GROUPS)
+        numbers = _mtu_numbers(table, row, v)
+        fast = table.number(row, v, "fast_twitch_fraction", minimum=0.0, maximum=1.0)
+        table.derived(row, v)
+        if not v.get("range_source"):
+            table.err(row, "range_source", "expected the source of the row's _low/_high ranges, found an empty cell")
+        _check_side(table, row, "muscle", name, side)
+        if name and side and _side_of(name) != side:
+            continue
+        if None in (name, side, group, numbers, fast):
+            continue
+        for c, (_, lo, hi) in numbers.items():
+            st.ranges[(MTU_FILES[0], name, c)] = (lo, hi, v.get("range_source", ""))
+        st.mtu_parsed[name] = (row, side, group, numbers, fast, v.get("source", ""))
+    for name, row in st.mtu_rows.items():
+        side = _side_of(name)
+        twin = ("left" if side == "right" else "right") + name[len(side):]
+        if side != "none" and twin not in st.mtu_rows:
+            table.err(row, "muscle", f"expected the muscle '{twin}' on the other side too, found only '{name}'")
+
+
+def _mtu_span_angles(table: "_Table", row: int, v: dict, model: str | None) -> tuple | None:
+    """(max_arm_flexion_deg or None, reference_flexion_deg) of a span row: the first needed for a cosine arm
+    and empty for a constant one, both flexion angles within ±180 deg; None if bad (reported)."""
+    ref = table.number(row, v, "reference_flexion_deg", minimum=-180.0, maximum=180.0)
+    raw = v.get("max_arm_flexion_deg", "")
+    top = None
+    if model == "cosine":
+        if not raw:
+            table.err(row, "max_arm_flexion_deg", "expected the flexion angle (deg) where the cosine moment arm is r0 "
+                      "(needed for a cosine arm), found an empty cell")
+            return None
+        top = table.number(row, v, "max_arm_flexion_deg", minimum=-180.0, maximum=180.0)
+        if top is None:
+            return None
+    elif model == "constant" and raw:
+        table.err(row, "max_arm_flexion_deg", f"expected an empty cell for a constant arm (max_arm_flexion_deg is "
+                  f"for cosine arms), found '{raw}'")
+        return None
+    return None if ref is None or model is None else (top, ref)
+
+
+def _load_mtu_spans(st: _Loading) -> None:
+    """muscle_tendon_spans.csv: typed rows, each naming a unit of muscle_tendon_units.csv and a joint of
+    joints.csv on the unit's side."""
+    st.mtu_spans, st.mtu_broken = {}, set()
+    st.span_table = None
+    if st.mtu_table is None:
+        return
+    before = len(st.problems)
+    table = st.span_table = _Table(st.folder, MTU_FILES[1], MTU_SPAN_COLUMNS, st.problems)
+    _check_mtu_columns(table, MTU_SPAN_COLUMNS)
+    if any(p.startswith(f"{table.path}:1:") for p in st.problems[before:]):  # a broken header: no rows to check
+        st.mtu_broken.update(st.mtu_parsed)
+    unit_sides = {v.get("muscle", ""): v.get("side", "") for _, v in st.mtu_table.rows}
+    for row, v in table.rows:
+        muscle = table.text(row, v, "muscle")
+        joint = table.text(row, v, "joint")
+        action = table.text(row, v, "action", allowed=ACTIONS)
+        model = table.text(row, v, "arm_model", allowed=ARM_MODELS)
+        r0 = table.number(row, v, "moment_arm_m", positive=True)
+        rho = table.number(row, v, "length_factor", positive=True)
+        angles = _mtu_span_angles(table, row, v, model)
+        table.derived(row, v)
+        if muscle and st.mtu_table.rows and muscle not in unit_sides:
+            table.err(row, "muscle", f"expected a muscle named in muscle_tendon_units.csv, found '{muscle}'"
+                      f"{did_you_mean(muscle, unit_sides)}")
+            muscle = None
+        if joint and st.joint_rows and joint not in st.joint_rows:
+            table.err(row, "joint", f"expected a joint named in joints.csv, found '{joint}'"
+                      f"{did_you_mean(joint, st.joint_rows)}")
+            joint = None
+        side = unit_sides.get(muscle) if muscle else None
+        if joint in st.joints and side in SIDES and st.joints[joint].side != side:
+            table.err(row, "joint", f"expected a {side} joint (the side of '{muscle}'), found '{joint}' "
+                      f"({st.joints[joint].side})")
+            joint = None
+        if None in (muscle, joint, action, model, r0, rho, angles) or joint not in st.joints:
+            if muscle:
+                st.mtu_broken.add(muscle)
+            continue
+        top, ref = angles
+        span = MuscleJointSpan(joint, action, r0, model, None if top is None else math.radians(top),
+                               math.radians(ref), rho, v.get("source", ""))
+        st.mtu_spans.setdefault(muscle, []).append((row, span))
+
+
+def _check_mtu_chain(st: _Loading, name: str, row: int, spans: list) -> bool:
+    """A unit crosses at least one joint, each once, and its joints are next to each other in one leg."""
+    if not spans:
+        st.mtu_table.err(row, "muscle", f"expected at least one row in {MTU_FILES[1]} for '{name}' (the joints "
+                         f"it crosses), found none")
+        return False
+    seen: dict[str, int] = {}
+    for srow, s in spans:
+        if s.joint in seen:
+            st.span_table.err(srow, "joint", f"expected each joint once per muscle, found '{s.joint}' again for "
+                              f"'{name}' (row {seen[s.joint]})")
+            return False
+        seen[s.joint] = srow
+    kinds = sorted(JOINT_KINDS.index(_kind_of(s.joint)) for _, s in spans)
+    if kinds != list(range(kinds[0], kinds[0] + len(kinds))):
+        st.span_table.err(spans[-1][0], "joint", f"expected joints next to each other in one leg (hip-knee, "
+                          f"knee-ankle) for '{name}', found {', '.join(s.joint for _, s in spans)}")
+        return False
+    return True
+
+
+def _check_mtu_standing(st: _Loading, row: int, unit: MuscleTendonUnit, spans: list) -> bool:
+    """Standing (all flexion 0): a positive MTU length whose fibre, with the tendon at slack, is within
+    STANDING_FIBRE_RANGE x l_opt; each span pulls the way its action says (flexor: dl/dθ <= -1 mm)."""
+    straight = {s.joint: 0.0 for s in unit.spans}
+    length = mtu_length_m(unit, straight)
+    fibre = (length - unit.tendon_slack_length_m) / unit.cos_pennation
+    lo, hi = (f * unit.optimal_fibre_length_m for f in STANDING_FIBRE_RANGE)
+    rows = f"{MTU_FILES[1]} rows {', '.join(str(r) for r, _ in spans)}"
+    ok = True
+    if length <= 0 or not lo <= fibre <= hi:
+        st.mtu_table.err(row, "optimal_fibre_length_m", f"expected a standing MTU length whose fibre with the tendon "
+                         f"at slack, (l_MTU - l_slack) / cos(pennation), is {STANDING_FIBRE_RANGE[0]:g}-"
+                         f"{STANDING_FIBRE_RANGE[1]:g} l_opt ({lo:.4g}-{hi:.4g} m), found l_MTU {length:.4g} m, fibre "
+                         f"{fibre:.4g} m ({fibre / unit.optimal_fibre_length_m:.2f} l_opt); check tendon_slack_length_m, "
+                         f"optimal_fibre_length_m and the reference_flexion_deg of {rows}")
+        ok = False
+    arms = mtu_moment_arms_m(unit, straight)
+    for srow, s in spans:
+        pull = -arms[s.joint] if s.action == "flexor" else arms[s.joint]
+        if pull < MIN_MOMENT_ARM_M:
+            st.span_table.err(srow, "action", f"expected this {s.action} to {'shorten' if s.action == 'flexor' else 'lengthen'} "
+                              f"as {s.joint} flexes in the standing pose (|dl/dtheta| >= {MIN_MOMENT_ARM_M * 1000:g} mm), "
+                              f"found dl/dtheta {arms[s.joint] * 1000:+.1f} mm/rad; check the action and "
+                              f"max_arm_flexion_deg (a flexion angle: GH's 165 deg knee is 15 deg of flexion)")
+            ok = False
+    return ok
+
+
+def _check_mtu_units(st: _Loading) -> None:
+    """Build each unit from its row and spans: span chain and the standing-pose check."""
+    for name, (row, side, group, numbers, fast, source) in st.mtu_parsed.items():
+        spans = st.mtu_spans.get(name, [])
+        if name in st.mtu_broken or not _check_mtu_chain(st, name, row, spans):
+            continue
+        values = {MTU_RANGED[c]: tuple(math.radians(x) if c == "pennation_deg" else x for x in triple)
+                  for c, triple in numbers.items()}
+        unit = MuscleTendonUnit(name, side, group, values["max_isometric_force_N"][0],
+                                values["optimal_fibre_length_m"][0], values["tendon_slack_length_m"][0],
+                                values["pennation_rad"][0], values["vmax_lengths_per_s"][0], fast,
+                                tuple(s for _, s in spans), {f: (t[1], t[2]) for f, t in values.items()}, source)
+        if _check_mtu_standing(st, row, unit, spans):
+            st.mtu_units[name] = unit
+
+
 def load_morphology(folder: str | Path) -> Morphology:
     """Load and validate a morphology folder; raise `MorphologyError` with every problem."""
     folder = Path(folder)
@@ -938,7 +1273,7 @@ def load_morphology(folder: str | Path) -> Morphology:
         raise MorphologyError([f"{folder}: expected a morphology folder, found no such directory"])
     st = _Loading(folder, problems, _load_metadata(folder, problems))
     for step in (_load_segments, _load_joints, _load_muscles, _check_muscle_actions, _load_contacts,
-                 _check_completeness, _check_extras):
+                 _check_completeness, _check_extras, _load_mtu_units, _load_mtu_spans, _check_mtu_units):
         step(st)
     if problems:
         raise MorphologyError(problems)
@@ -961,6 +1296,7 @@ def load_morphology(folder: str | Path) -> Morphology:
         folder=str(folder),
         standing_flexion_rad=st.standing,
         ranges=st.ranges,
+        muscle_tendon_units=tuple(st.mtu_units.values()),
     )
 
 

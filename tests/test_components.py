@@ -136,8 +136,9 @@ def _scaled_human(folder: Path, s: float) -> Path:
     for csv in folder.glob("*.csv"):
         table = pd.read_csv(csv)
         for column in table.columns:
+            base = column.removesuffix("_low").removesuffix("_high")  # a range scales with its column
             for suffix, power in (("_kg_m2", 5), ("_m2", 2), ("_kg", 3), ("_m", 1)):
-                if column.endswith(suffix):
+                if base.endswith(suffix):
                     table[column] = table[column] * s ** power
                     break
         table.to_csv(csv, index=False)
