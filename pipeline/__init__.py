@@ -12,7 +12,8 @@ def _numba_cache_dir() -> str:
     # file; keying the cache folder on the compiled modules' sources makes edits safe.
     here = _Path(__file__).parent
     digest = _hashlib.sha256()
-    for name in ("muscle.py", "controller.py", "controller_layout.py", "model.py", "simulate.py"):
+    for name in ("muscle.py", "muscle_tendon.py", "muscle_tendon_model.py", "reflex.py", "neuromuscular.py",
+                 "controller.py", "controller_layout.py", "model.py", "simulate.py"):
         path = here / name
         if path.exists():
             digest.update(path.read_bytes())
