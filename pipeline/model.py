@@ -1212,6 +1212,11 @@ class BodyModel:
         # feet flat: the foot's world angle (HAT angle + hip + knee + ankle) is the tables' 0
         right = [j for j, name in enumerate(self.body.joint_names) if name.startswith("right_")]
         q[2] = -sum(q[self.body.joint_coord[j]] for j in right)
+        return self._on_floor(q)
+
+    def _on_floor(self, q: np.ndarray) -> np.ndarray:
+        """``q`` with the HAT's height set so that the lowest contact point is on the floor
+        less the static penetration under body weight shared by all contact points."""
         points = self.contact_positions(q)
         weight = float(self.body.seg_mass.sum()) * self.settings.gravity_m_per_s2
         sink = weight / (len(points) * self.settings.contact_stiffness_N_per_m)
@@ -1226,11 +1231,7 @@ class BodyModel:
         for j, name in enumerate(self.body.joint_names):
             q[self.body.joint_coord[j]] = self.body.joint_flexion_sign[j] * float(flexion_rad.get(name, 0.0))
         q[2] = -trunk_lean_rad  # counter-clockwise = leaning back
-        points = self.contact_positions(q)
-        weight = float(self.body.seg_mass.sum()) * self.settings.gravity_m_per_s2
-        sink = weight / (len(points) * self.settings.contact_stiffness_N_per_m)
-        q[1] = -points[:, 1].min() - sink
-        return q
+        return self._on_floor(q)
 
     def positions(self, q, segments, local_points) -> np.ndarray:
         out = np.zeros((len(segments), 2))

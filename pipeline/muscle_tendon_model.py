@@ -73,9 +73,9 @@ def pack_block(morphology, joint_coord: dict, joint_flexion_sign: dict, energeti
         row[U_FMAX] = u.max_isometric_force_N
         row[U_LOPT] = u.optimal_fibre_length_m
         row[U_LSLACK] = u.tendon_slack_length_m
-        row[U_COSPEN] = math.cos(u.pennation_rad)
+        row[U_COSPEN] = u.cos_pennation
         row[U_VMAX] = u.vmax_lengths_per_s
-        row[U_LREF] = u.optimal_fibre_length_m * math.cos(u.pennation_rad) + u.tendon_slack_length_m
+        row[U_LREF] = u.reference_length_m
         row[U_MASS] = mt.muscle_mass_kg(u.max_isometric_force_N, u.optimal_fibre_length_m)
         row[U_FAST] = u.fast_twitch_fraction
         row[U_SIDE] = SIDES.index(u.side)
@@ -154,12 +154,20 @@ def mtu_forces(block, q, out, Jq, want_jac):
     n, ns, units, spans, state, saved, glob = _offsets(block)
     if n == 0:
         return 0.0
+    # each span's terms once: its unit, coordinate, dl/dq and d²l/dq²; the units' lengths
+    unit = np.empty(ns, dtype=np.int64)
+    coord = np.empty(ns, dtype=np.int64)
+    grad = np.empty(ns)
+    curv = np.empty(ns)
     lengths = np.empty(n)
     for i in range(n):
         lengths[i] = block[units + i * UNIT_FIELDS + U_LREF]
     for k in range(ns):
-        dl, g, h = _span_terms(block, spans + k * SPAN_FIELDS, q)
-        lengths[int(block[spans + k * SPAN_FIELDS + S_UNIT])] += dl
+        at = spans + k * SPAN_FIELDS
+        dl, grad[k], curv[k] = _span_terms(block, at, q)
+        unit[k] = int(block[at + S_UNIT])
+        coord[k] = int(block[at + S_COORD])
+        lengths[unit[k]] += dl
     force = np.empty(n)
     stiffness = np.empty(n)  # dF/dl_MTU (N/m)
     for i in range(n):
@@ -169,18 +177,13 @@ def mtu_forces(block, q, out, Jq, want_jac):
         force[i] = block[u + U_FMAX] * mt.tendon_force(strain)
         stiffness[i] = block[u + U_FMAX] * mt.tendon_stiffness(strain) / lslack
     for k in range(ns):
-        at = spans + k * SPAN_FIELDS
-        i = int(block[at + S_UNIT])
-        c = int(block[at + S_COORD])
-        dl, g, h = _span_terms(block, at, q)
-        out[c] -= force[i] * g
+        i = unit[k]
+        out[coord[k]] -= force[i] * grad[k]
         if want_jac:
-            Jq[c, c] -= force[i] * h
+            Jq[coord[k], coord[k]] -= force[i] * curv[k]
             for k2 in range(ns):  # the spans of the same unit couple through its force
-                at2 = spans + k2 * SPAN_FIELDS
-                if int(block[at2 + S_UNIT]) == i:
-                    dl2, g2, h2 = _span_terms(block, at2, q)
-                    Jq[c, int(block[at2 + S_COORD])] -= stiffness[i] * g * g2
+                if unit[k2] == i:
+                    Jq[coord[k], coord[k2]] -= stiffness[i] * grad[k] * grad[k2]
     return block[glob + G_POWER]
 
 

@@ -16,6 +16,13 @@ from pipeline.model import contact_detail
 # `gather_sensors`' constants: body weight (N), leg length (m), the knees' coordinates and flexion signs
 (C_WEIGHT, C_LEG, C_KNEE_COORD, C_KNEE_SIGN) = (0, 1, 2, 4)
 CONSTANTS = 6
+# per muscle group (`pipeline.muscle_tendon_model.GROUPS` order), the sensor its force per F_max
+# and its fibre length per l_opt feed (`pipeline.reflex.SENSORS`; -1: none)
+_NONE = -1
+FORCE_SENSOR = np.array([_NONE, reflex.SN_F_GLU, reflex.SN_F_HAM, reflex.SN_F_VAS, reflex.SN_F_GAS, reflex.SN_F_SOL,
+                         _NONE], dtype=np.int64)
+LENGTH_SENSOR = np.array([reflex.SN_L_HFL, _NONE, reflex.SN_L_HAM, _NONE, _NONE, _NONE, reflex.SN_L_TA],
+                         dtype=np.int64)
 
 
 @njit(cache=True)
@@ -38,24 +45,11 @@ def gather_sensors(q, qt, ints, floats, tail, detail, contact_side, constants, u
     lopt = mtm.unit_field_compiled(block, mtm.U_LOPT)
     for i in range(unit_group.shape[0]):
         leg = unit_side[i]
-        force = state[i, mtm.X_FORCE] / fmax[i]
-        length = state[i, mtm.X_LCE] / lopt[i]
         g = unit_group[i]
-        if g == reflex.SOL:
-            sensors[leg, reflex.SN_F_SOL] = force
-        elif g == reflex.GAS:
-            sensors[leg, reflex.SN_F_GAS] = force
-        elif g == reflex.VAS:
-            sensors[leg, reflex.SN_F_VAS] = force
-        elif g == reflex.HAM:
-            sensors[leg, reflex.SN_F_HAM] = force
-            sensors[leg, reflex.SN_L_HAM] = length
-        elif g == reflex.GLU:
-            sensors[leg, reflex.SN_F_GLU] = force
-        elif g == reflex.HFL:
-            sensors[leg, reflex.SN_L_HFL] = length
-        elif g == reflex.TA:
-            sensors[leg, reflex.SN_L_TA] = length
+        if FORCE_SENSOR[g] >= 0:
+            sensors[leg, FORCE_SENSOR[g]] = state[i, mtm.X_FORCE] / fmax[i]
+        if LENGTH_SENSOR[g] >= 0:
+            sensors[leg, LENGTH_SENSOR[g]] = state[i, mtm.X_LCE] / lopt[i]
     for leg in range(2):
         c = int(constants[C_KNEE_COORD + leg])
         sensors[leg, reflex.SN_KNEE] = constants[C_KNEE_SIGN + leg] * q[c]

@@ -88,10 +88,12 @@ class BodyUnits:
 
 class Component:
     """A controller part: ``name``, ``parameters`` (its own, names prefixed ``name.``) and
-    ``pack(values, units, gains)`` writing its kernel values (SI) into the gain array."""
+    ``pack(values, units, gains)`` writing its kernel values (SI) into the gain array: each
+    parameter in ``gains_of`` into its `GAINS` slot, through `convert` (degrees to rad)."""
 
     name = ""
     declared: tuple = ()  # (short name, low, high, unit, default, doc)
+    gains_of: dict = {}   # short parameter name -> its name in GAINS (parameters not in it: read elsewhere)
 
     @property
     def parameters(self) -> ParameterSet:
@@ -102,8 +104,14 @@ class Component:
         prefix = self.name + "."
         return {k[len(prefix):]: v for k, v in values.items() if k.startswith(prefix)}
 
+    def convert(self, short: str, value: float, units: BodyUnits) -> float:
+        """The kernel's (SI) value of parameter ``short``."""
+        return math.radians(value) if short.endswith("_deg") else value
+
     def pack(self, values: dict, units: BodyUnits, gains: np.ndarray) -> None:
-        raise NotImplementedError
+        v = self.own(values)
+        for short, gain in self.gains_of.items():
+            gains[G[gain]] = self.convert(short, v[short], units)
 
 
 class GaitStateMachine(Component):
@@ -112,19 +120,14 @@ class GaitStateMachine(Component):
                 ("late_stance", -0.3, 0.2, "L", 0.0, "late stance once the foot is this far ahead of the hip"),
                 ("landing", -0.2, 0.5, "L", 0.1, "landing once the swinging foot is this far ahead"))
 
-    def pack(self, values, units, gains):
-        v = self.own(values)
-        gains[G["load_threshold"]] = v["load_threshold"]
-        gains[G["late_stance_L"]] = v["late_stance"]
-        gains[G["landing_L"]] = v["landing"]
+    gains_of = {"load_threshold": "load_threshold", "late_stance": "late_stance_L", "landing": "landing_L"}
 
 
 class BaseStimulation(Component):
     name = "base"
     declared = (("s0", 0.0, 0.1, "excitation", 0.01, "every muscle's pre-stimulation S0 (GH)"),)
 
-    def pack(self, values, units, gains):
-        gains[G["s0"]] = self.own(values)["s0"]
+    gains_of = {"s0": "s0"}
 
 
 class AnkleReflexes(Component):
@@ -135,13 +138,8 @@ class AnkleReflexes(Component):
                 ("ta_length_offset", 0.5, 1.0, "l_opt", 0.71, "l_off,TA (GH)"),
                 ("sol_ta_inhibition", 0.0, 1.0, "per F_max", 0.3, "G_SOLTA (GH)"))
 
-    def pack(self, values, units, gains):
-        v = self.own(values)
-        gains[G["sol_force"]] = v["sol_force_gain"]
-        gains[G["gas_force"]] = v["gas_force_gain"]
-        gains[G["ta_length"]] = v["ta_length_gain"]
-        gains[G["ta_length_offset"]] = v["ta_length_offset"]
-        gains[G["sol_ta"]] = v["sol_ta_inhibition"]
+    gains_of = {"sol_force_gain": "sol_force", "gas_force_gain": "gas_force", "ta_length_gain": "ta_length",
+                "ta_length_offset": "ta_length_offset", "sol_ta_inhibition": "sol_ta"}
 
 
 class KneeReflex(Component):
@@ -152,12 +150,8 @@ class KneeReflex(Component):
                 ("overextension_flexion_deg", 0.0, 30.0, "deg", 10.0, "knee flexion below which it acts "
                  "(GH: phi_off 170 deg = 10 deg flexion)"))
 
-    def pack(self, values, units, gains):
-        v = self.own(values)
-        gains[G["vas_force"]] = v["vas_force_gain"]
-        gains[G["vas_s0"]] = v["vas_s0"]
-        gains[G["knee_gain"]] = v["overextension_gain"]
-        gains[G["knee_offset_rad"]] = math.radians(v["overextension_flexion_deg"])
+    gains_of = {"vas_force_gain": "vas_force", "vas_s0": "vas_s0", "overextension_gain": "knee_gain",
+                "overextension_flexion_deg": "knee_offset_rad"}
 
 
 class TrunkBalance(Component):
@@ -170,21 +164,20 @@ class TrunkBalance(Component):
                 ("load_scaled", 0.0, 1.0, "", 1.0, "1: the balance term scaled by the leg's load (GH's code), "
                  "0: not (SCONE)"))
 
-    def pack(self, values, units, gains):
-        v = self.own(values)
-        gains[G["kp"]] = v["kp"]
-        gains[G["kd"]] = v["kd"] * units.time_s  # per rad/s: k_d = k̃_d sqrt(L/g)
-        gains[G["lean_ref_rad"]] = math.radians(v["lean_ref_deg"])
-        gains[G["balance_s0"]] = v["balance_s0"]
-        gains[G["load_scaled"]] = v["load_scaled"]
+    gains_of = {"kp": "kp", "kd": "kd", "lean_ref_deg": "lean_ref_rad", "balance_s0": "balance_s0",
+                "load_scaled": "load_scaled"}
+
+    def convert(self, short, value, units):
+        if short == "kd":  # per rad/s: k_d = k̃_d sqrt(L/g)
+            return value * units.time_s
+        return super().convert(short, value, units)
 
 
 class DoubleSupportShift(Component):
     name = "double_support"
     declared = (("delta_s", 0.0, 0.5, "excitation", 0.25, "Delta S (GH)"),)
 
-    def pack(self, values, units, gains):
-        gains[G["delta_s"]] = self.own(values)["delta_s"]
+    gains_of = {"delta_s": "delta_s"}
 
 
 class SwingReflexes(Component):
@@ -197,15 +190,9 @@ class SwingReflexes(Component):
                 ("ham_force_gain", 0.0, 2.0, "per F_max", 0.65, "G_HAM (GH)"),
                 ("glu_force_gain", 0.0, 2.0, "per F_max", 0.4, "G_GLU (GH)"))
 
-    def pack(self, values, units, gains):
-        v = self.own(values)
-        gains[G["hfl_length"]] = v["hfl_length_gain"]
-        gains[G["hfl_length_offset"]] = v["hfl_length_offset"]
-        gains[G["ham_hfl"]] = v["ham_hfl_inhibition"]
-        gains[G["ham_length_offset"]] = v["ham_length_offset"]
-        gains[G["lean_gain"]] = v["lean_gain"]
-        gains[G["ham_force"]] = v["ham_force_gain"]
-        gains[G["glu_force"]] = v["glu_force_gain"]
+    gains_of = {"hfl_length_gain": "hfl_length", "hfl_length_offset": "hfl_length_offset",
+                "ham_hfl_inhibition": "ham_hfl", "ham_length_offset": "ham_length_offset", "lean_gain": "lean_gain",
+                "ham_force_gain": "ham_force", "glu_force_gain": "glu_force"}
 
 
 class StartState(Component):
@@ -221,9 +208,6 @@ class StartState(Component):
                 ("trail_knee_flexion_deg", 0.0, 60.0, "deg", 10.0, "trailing knee"),
                 ("trail_ankle_flexion_deg", -20.0, 30.0, "deg", 5.0, "trailing ankle (plantarflexion +)"),
                 ("trunk_lean_deg", -10.0, 20.0, "deg", 5.0, "trunk forward lean"))
-
-    def pack(self, values, units, gains):
-        pass  # read by the simulator (`initial_state`), not the kernel
 
     def initial_flexion_rad(self, values: dict) -> dict:
         """{joint name: flexion (rad)} and the trunk's forward lean under "trunk"."""
@@ -244,9 +228,6 @@ class NeuralDelays(Component):
     declared = (("ankle_s", 0.005, 0.03, "s", 0.020, "SOL, GAS, TA (GH)"),
                 ("knee_s", 0.0025, 0.02, "s", 0.010, "VAS, knee angle (GH)"),
                 ("hip_s", 0.0, 0.01, "s", 0.005, "hip muscles, trunk, load (GH)"))
-
-    def pack(self, values, units, gains):
-        pass  # the simulator turns them into steps (`delay_steps`)
 
     def delays_s(self, values: dict) -> tuple[float, float, float]:
         v = self.own(values)
