@@ -474,7 +474,7 @@ def test_tiny_config_through_slurm_on_localhost_gives_the_local_comparison(tiny_
 def test_only_the_humans_gaits_are_analysed_beside_the_published_joint_angle_pattern():
     """Issue 15 item 5: every analysis of the baseline's (the human's) candidate gaits gets
     --gait-pattern with the shipped pattern (and depends on it); no other species' does."""
-    result = snakemake("-n", "-p", "--configfile", "config/default.yaml")
+    result = snakemake("-n", "-p", "--forceall", "--configfile", "config/default.yaml")  # every job, whatever results/ holds
     assert result.returncode == 0, result.stderr + result.stdout
     analyses = re.findall(r"-m pipeline analyse \S+/runs/.*", result.stdout)
     human = [a for a in analyses if "/human/" in a]
