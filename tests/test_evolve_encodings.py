@@ -46,31 +46,42 @@ def outputs(folder: Path) -> tuple:
 
 
 # The paper's genome search through the new loop gives what the code gave before encodings
-# existed: SHA-256 of (best genome, best fitness, history without wall times), recorded at
-# commit 3b3f552 with the same runs.
+# existed. The GA runs are pinned by SHA-256 of (best genome, best fitness, history without wall
+# times), recorded at commit 3b3f552 with the same runs. The CMA-ES runs are pinned by their numbers
+# (tests/data/cma_before_encodings.json, the same commit re-run on 2026-12-19), compared to 1e-9
+# relative: their 2026-12-15 digests did not replay on other hosts, whose linear algebra rounds
+# differently in the last bits.
 BEFORE_ENCODINGS = {
     "ga_random": "6ed317d5c2af5326f4b96ed6f81748768c563f0a22ce5e2508df201f71b23c39",
     "ga_shaped": "7546da8bd26c51ab6f6da58ad5a8b4995a894616b7f805ccd8e57a412799af87",
-    "cma_random": "bae63b700a28cd3b25719b9e293602e22b91592f8126a96f3414da4b02991cba",
-    "cma_shaped": "ab37843b49cbf11f5553a3f561ebf581e7d7c9e79fbbcb473bdac4f5fe60fa12",
+}
+CMA_BEFORE_ENCODINGS = json.loads((REPO / "tests" / "data" / "cma_before_encodings.json").read_text())
+RUNS = {
+    "ga_random": RunConfig(seed=11, generations=12, ga=GASettings(population=20)),
+    "ga_shaped": RunConfig(seed=3, start="shaped", genome_path=str(HAND_CRAFTED), generations=6,
+                           ga=GASettings(population=10)),
+    "cma_random": RunConfig(optimiser="cmaes", seed=11, generations=12, cmaes=CMASettings(sigma0=0.3)),
+    "cma_shaped": RunConfig(optimiser="cmaes", start="shaped", genome_path=str(HAND_CRAFTED), seed=4,
+                            generations=5),
 }
 
 
-@pytest.mark.parametrize("name", sorted(BEFORE_ENCODINGS))
+@pytest.mark.parametrize("name", sorted(RUNS))
 def test_the_genome_encoding_gives_the_results_of_the_code_before_encodings(tmp_path, name):
-    configs = {
-        "ga_random": RunConfig(seed=11, generations=12, ga=GASettings(population=20)),
-        "ga_shaped": RunConfig(seed=3, start="shaped", genome_path=str(HAND_CRAFTED), generations=6,
-                               ga=GASettings(population=10)),
-        "cma_random": RunConfig(optimiser="cmaes", seed=11, generations=12, cmaes=CMASettings(sigma0=0.3)),
-        "cma_shaped": RunConfig(optimiser="cmaes", start="shaped", genome_path=str(HAND_CRAFTED), seed=4,
-                                generations=5),
-    }
-    evolve(configs[name], sphere_spec(), tmp_path / name, checkpoint=tmp_path / "c.ckpt", quiet=True)
+    evolve(RUNS[name], sphere_spec(), tmp_path / name, checkpoint=tmp_path / "c.ckpt", quiet=True)
     best = json.loads((tmp_path / name / "best.json").read_text())
-    history = [line.rsplit(",", 1)[0] for line in (tmp_path / name / "history.csv").read_text().splitlines()]
-    digest = hashlib.sha256(json.dumps([best["genome"], best["fitness_m"], history]).encode()).hexdigest()
-    assert digest == BEFORE_ENCODINGS[name]
+    lines = (tmp_path / name / "history.csv").read_text().splitlines()
+    history = [line.rsplit(",", 1)[0] for line in lines]
+    if name in BEFORE_ENCODINGS:
+        digest = hashlib.sha256(json.dumps([best["genome"], best["fitness_m"], history]).encode()).hexdigest()
+        assert digest == BEFORE_ENCODINGS[name]
+    else:
+        before = CMA_BEFORE_ENCODINGS[name]
+        assert history[0].split(",") == before["history_columns"]
+        rows = [[float(x) for x in line.split(",")] for line in history[1:]]
+        np.testing.assert_allclose(rows, before["history"], rtol=1e-9)
+        np.testing.assert_allclose(best["genome"], before["genome"], rtol=1e-9, atol=1e-12)
+        assert best["fitness_m"] == pytest.approx(before["fitness_m"], rel=1e-9)
     assert "encoding" not in read_checkpoint(tmp_path / "c.ckpt")["settings"]  # old checkpoints still resume
 
 
