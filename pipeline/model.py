@@ -35,7 +35,7 @@ Two Exudyn formulations of the same equations (``ModelSettings.formulation``):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numba import njit
@@ -98,6 +98,16 @@ def _model_point(p) -> tuple[float, float]:
     return (p[1], -p[0])
 
 
+def model_joint(joint, morphology: Morphology, settings: ModelSettings):
+    """The joint as the model builds it: under ``muscle_model: muscle_tendon`` its range of motion from
+    the morphology's muscle_tendon_joint_limits.csv where that lists it (Geyer & Herr's soft-limit
+    angles for the human), else joints.csv's."""
+    limits = morphology.muscle_tendon_joint_limits.get(joint.name)
+    if settings.muscle_model != "muscle_tendon" or limits is None:
+        return joint
+    return replace(joint, extension_limit_rad=limits[0], flexion_limit_rad=limits[1])
+
+
 def body_arrays(morphology: Morphology, settings: ModelSettings = ModelSettings()) -> BodyArrays:
     segs = list(morphology.segments)
     names = [s.name for s in segs]
@@ -155,8 +165,8 @@ def body_arrays(morphology: Morphology, settings: ModelSettings = ModelSettings(
         contact_seg=np.array([index[c.segment] for c in contacts], dtype=np.int64),
         contact_local=np.array([_model_point(c.position_m) for c in contacts], dtype=float),
         joint_coord=np.array([seg_coord[index[j.child]] for j in joints_in_order], dtype=np.int64),
-        joint_lower=np.array([j.angle_range_rad[0] for j in joints_in_order]),
-        joint_upper=np.array([j.angle_range_rad[1] for j in joints_in_order]),
+        joint_lower=np.array([model_joint(j, morphology, settings).angle_range_rad[0] for j in joints_in_order]),
+        joint_upper=np.array([model_joint(j, morphology, settings).angle_range_rad[1] for j in joints_in_order]),
         joint_flexion_sign=np.array([j.flexion_sign for j in joints_in_order]),
         joint_kind=[j.kind for j in joints_in_order],
         k_force_velocity=morphology.force_velocity_k,

@@ -288,6 +288,9 @@ class Morphology:
     ranges: dict = field(default_factory=dict, compare=False, hash=False)
     # muscle-tendon units (Geyer & Herr 2010) of the optional muscle_tendon_units.csv / _spans.csv; () without them
     muscle_tendon_units: tuple[MuscleTendonUnit, ...] = ()
+    # range-of-motion limits of the muscle-tendon model (optional muscle_tendon_joint_limits.csv):
+    # {joint: (extension limit, flexion limit) rad}; joints.csv's limits where a joint is absent
+    muscle_tendon_joint_limits: dict = field(default_factory=dict, compare=False, hash=False)
 
     def muscle_constants(self, convention: str = "whole") -> tuple[float, float]:
         """(specific tension N/m², vmax in resting lengths/s) under a muscle length convention.
@@ -1265,6 +1268,33 @@ def _check_mtu_units(st: _Loading) -> None:
             st.mtu_units[name] = unit
 
 
+MTU_LIMITS_FILE = "muscle_tendon_joint_limits.csv"
+MTU_LIMIT_COLUMNS = ["joint", "extension_limit_deg", "flexion_limit_deg", "source"]
+NUMERIC_COLUMNS[MTU_LIMITS_FILE] = ["extension_limit_deg", "flexion_limit_deg"]
+
+
+def _load_mtu_joint_limits(st: _Loading) -> None:
+    """The optional muscle_tendon_joint_limits.csv: the muscle-tendon model's range of motion, per joint
+    of joints.csv (degrees in the table, checked as joints.csv's are)."""
+    st.mtu_limits = {}
+    if not (st.folder / MTU_LIMITS_FILE).is_file():
+        return
+    table = _Table(st.folder, MTU_LIMITS_FILE, MTU_LIMIT_COLUMNS, st.problems)
+    seen: dict[str, int] = {}
+    for row, v in table.rows:
+        table.unique(row, v, "joint", seen)
+        joint = table.text(row, v, "joint")
+        ext = table.number(row, v, "extension_limit_deg")
+        flex = table.number(row, v, "flexion_limit_deg")
+        table.derived(row, v)
+        if joint and st.joint_rows and joint not in st.joint_rows:
+            table.err(row, "joint", f"expected a joint named in joints.csv, found '{joint}'"
+                      f"{did_you_mean(joint, st.joint_rows)}")
+            continue
+        if _check_limits(table, row, joint, ext, flex) and joint:
+            st.mtu_limits[joint] = (math.radians(ext), math.radians(flex))
+
+
 def load_morphology(folder: str | Path) -> Morphology:
     """Load and validate a morphology folder; raise `MorphologyError` with every problem."""
     folder = Path(folder)
@@ -1273,7 +1303,8 @@ def load_morphology(folder: str | Path) -> Morphology:
         raise MorphologyError([f"{folder}: expected a morphology folder, found no such directory"])
     st = _Loading(folder, problems, _load_metadata(folder, problems))
     for step in (_load_segments, _load_joints, _load_muscles, _check_muscle_actions, _load_contacts,
-                 _check_completeness, _check_extras, _load_mtu_units, _load_mtu_spans, _check_mtu_units):
+                 _check_completeness, _check_extras, _load_mtu_units, _load_mtu_spans, _check_mtu_units,
+                 _load_mtu_joint_limits):
         step(st)
     if problems:
         raise MorphologyError(problems)
@@ -1297,6 +1328,7 @@ def load_morphology(folder: str | Path) -> Morphology:
         standing_flexion_rad=st.standing,
         ranges=st.ranges,
         muscle_tendon_units=tuple(st.mtu_units.values()),
+        muscle_tendon_joint_limits=st.mtu_limits,
     )
 
 

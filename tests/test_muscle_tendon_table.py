@@ -309,3 +309,42 @@ def test_span_pulling_against_its_action_is_rejected(tmp_path):
     replace_in(folder, SPANS, "right_vasti,right_knee,extensor,0.05256,cosine,15,", "right_vasti,right_knee,extensor,0.05256,cosine,165,")
     problem = only_problem(folder)
     assert problem.startswith(where(folder, SPANS, row, "action")) and "to lengthen as right_knee flexes" in problem
+
+
+LIMITS = "muscle_tendon_joint_limits.csv"
+
+
+def test_the_muscle_tendon_model_takes_its_range_of_motion_from_its_own_table_and_the_2003_model_keeps_joints_csv(human):
+    from pipeline.model import body_arrays
+    from pipeline.settings import ModelSettings
+    assert human.muscle_tendon_joint_limits["right_hip"] == pytest.approx((math.radians(50), math.radians(90)))
+    rigid = body_arrays(human, ModelSettings())
+    mtu = body_arrays(human, ModelSettings(muscle_model="muscle_tendon"))
+    hip = rigid.joint_names.index("right_hip")
+    ankle = rigid.joint_names.index("left_ankle")
+    # the hip flexes counter-clockwise: extension is the lower bound; the ankle's plantarflexion is clockwise
+    assert math.degrees(rigid.joint_lower[hip]) == pytest.approx(-10.0)
+    assert math.degrees(mtu.joint_lower[hip]) == pytest.approx(-50.0)
+    assert math.degrees(mtu.joint_upper[hip]) == pytest.approx(90.0)
+    assert (math.degrees(rigid.joint_lower[ankle]), math.degrees(rigid.joint_upper[ankle])) == pytest.approx((-60.0, 30.0))
+    assert (math.degrees(mtu.joint_lower[ankle]), math.degrees(mtu.joint_upper[ankle])) == pytest.approx((-40.0, 20.0))
+
+
+def test_without_the_limits_table_the_muscle_tendon_model_uses_joints_csv(tmp_path):
+    from pipeline.model import body_arrays
+    from pipeline.settings import ModelSettings
+    folder = copy_human(tmp_path)
+    (folder / LIMITS).unlink()
+    body = body_arrays(load_morphology(folder), ModelSettings(muscle_model="muscle_tendon"))
+    assert math.degrees(body.joint_lower[body.joint_names.index("right_hip")]) == pytest.approx(-10.0)
+
+
+def test_a_bad_limit_and_an_unknown_joint_are_reported_at_their_cells(tmp_path):
+    folder = copy_human(tmp_path)
+    replace_in(folder, LIMITS, "right_hip,50,90", "right_hip,-50,90")
+    problem = only_problem(folder)
+    assert problem.startswith(where(folder, LIMITS, 2, "extension_limit_deg")), problem
+    folder = copy_human(tmp_path / "b")
+    replace_in(folder, LIMITS, "left_knee,0,90", "left_kne,0,90")
+    problem = only_problem(folder)
+    assert problem.startswith(where(folder, LIMITS, 5, "joint")) and "left_knee" in problem, problem
