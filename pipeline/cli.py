@@ -22,6 +22,7 @@ COMMAND_MODULES = (
     "pipeline.optimise.cli",
     "pipeline.commands.analyse",
     "pipeline.commands.report",
+    "pipeline.commands.human_speeds",
     "pipeline.commands.ship",
 )
 

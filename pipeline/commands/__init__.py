@@ -9,6 +9,7 @@ turns them into messages and exit codes. The domain modules they call carry no a
 - `simulate`    ``simulate``, ``walking-test`` and the simulation-settings flags they share
 - `analyse`     ``analyse``
 - `report`      ``report species``, ``report compare``
+- `human_speeds` ``human-speeds`` (the human's gaits at prescribed speeds against issue 22)
 - `ship`        ``ship`` (a candidate gait becomes a shipped `genomes/best.json`)
 
 The search commands (``evolve``, ``screen``, ``merge-screen``) are `pipeline.optimise.cli`.
