@@ -27,8 +27,9 @@ def simulate_replay(morphology: str | Path):
 def human_speeds_command(args) -> int:
     gaits = hs.find_gaits(args.genomes)
     missing = hs.missing_speeds(gaits)
-    print(f"{len(gaits)} gait(s) in {args.genomes}: " + ", ".join(f"{v:g} m/s {p.name}" for v, p in gaits.items())
-          + (f"; missing {', '.join(f'{v:g}' for v in missing)} m/s" if missing else ""))
+    found = ", ".join(f"{hs.speed_text(v)} m/s {p.name}" for v, p in gaits.items())
+    print(f"{len(gaits)} gait(s) in {args.genomes}: {found}"
+          + (f"; missing {', '.join(hs.speed_text(v) for v in missing)} m/s" if missing else ""))
     result = hs.judge_speeds(gaits, args.out, simulate_replay(args.morphology), progress=print)
     for check in result.checks:
         print(f"{'PASS' if check.passes else 'FAIL'}  {check.name}: {check.measured}")
