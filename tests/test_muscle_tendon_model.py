@@ -232,7 +232,7 @@ def test_each_mtu_turns_its_joints_the_anatomical_way_and_only_its_joints(model,
 
 def test_tendon_generalised_force_is_minus_force_times_length_gradient_by_hand(model):
     """Right hamstrings alone (all others slack), tendon strain 2.5 %: F = F_max (ε/ε_ref)²
-    = 2551.5 × (0.025/0.04)² = 996.68 N; Q_c = −F ∂l/∂q_c with ∂l/∂θ_hip = ρ r0 = 0.7 × 0.07008
+    = 3645 × (0.025/0.04)² = 1423.83 N (GH's 3000 N × 0.8505 / ρ 0.7); Q_c = −F ∂l/∂q_c with ∂l/∂θ_hip = ρ r0 = 0.7 × 0.07008
     (constant arm, extensor) and ∂l/∂θ_knee = −ρ r0 cos(θ_knee − 0) = −0.7 × 0.0438 cos θ_knee
     (cosine arm, flexor), ∂θ/∂q = flexion sign."""
     body = model.body
@@ -248,9 +248,9 @@ def test_tendon_generalised_force_is_minus_force_times_length_gradient_by_hand(m
     lengths, _ = _lengths(model, q)
     state[i, mtm.X_LCE] = lengths[i] - 0.27156 * (1.0 + strain)  # pennation 0
     delta = _forces(model, q) - slack
-    force = 2551.5 * (strain / EPS_REF) ** 2
-    assert force == pytest.approx(996.6796875, rel=1e-12)
-    assert mt.tendon_force(strain) * 2551.5 == pytest.approx(force, rel=1e-12)
+    force = 3645.0 * (strain / EPS_REF) ** 2
+    assert force == pytest.approx(1423.828125, rel=1e-12)
+    assert mt.tendon_force(strain) * 3645.0 == pytest.approx(force, rel=1e-12)
     arms = {"right_hip": 0.7 * 0.07008, "right_knee": -0.7 * 0.0438 * math.cos(flexion["right_knee"])}
     # and the morphology's reference moment arms agree with the hand values
     for joint, arm in mtu_moment_arms_m(units[i], flexion).items():

@@ -104,7 +104,9 @@ def test_degrees_are_converted_to_radians_once_on_load(human):
 def test_values_are_gh2010_scaled_by_body_mass_and_hip_height(human):
     mass, leg = 68.04 / 80.0, 0.876 / 1.0
     soleus = unit(human, "left_soleus")
-    assert soleus.max_isometric_force_N == pytest.approx(4000 * mass)
+    # the fibres' force: GH's F_max / rho, so that rho r0 F_max (the work-conserving torque) is GH's r0 F_max
+    assert soleus.max_isometric_force_N == pytest.approx(4000 * mass / 0.5)
+    assert unit(human, "right_vasti").max_isometric_force_N == pytest.approx(6000 * mass / 0.7, rel=1e-5)
     assert soleus.optimal_fibre_length_m == pytest.approx(0.04 * leg)
     assert soleus.tendon_slack_length_m == pytest.approx(0.26 * leg)
     assert soleus.vmax_lengths_per_s == 6.0
@@ -186,22 +188,22 @@ def test_only_one_of_the_two_tables_is_an_error(tmp_path):
 
 def test_bad_value_is_reported_at_its_cell(tmp_path):
     folder = copy_human(tmp_path)
-    replace_in(folder, UNITS, "right_soleus,right,soleus,3402,", "right_soleus,right,soleus,lots,")
+    replace_in(folder, UNITS, "right_soleus,right,soleus,6804,", "right_soleus,right,soleus,lots,")
     row = row_of(folder, UNITS, "right_soleus")
     assert only_problem(folder) == where(folder, UNITS, row, "max_isometric_force_N") + "expected a number, found 'lots'"
 
 
 def test_value_outside_its_own_range_is_reported(tmp_path):
     folder = copy_human(tmp_path)
-    replace_in(folder, UNITS, "right_soleus,right,soleus,3402,", "right_soleus,right,soleus,5000,")
+    replace_in(folder, UNITS, "right_soleus,right,soleus,6804,", "right_soleus,right,soleus,9000,")
     problem = only_problem(folder)
     assert problem.startswith(where(folder, UNITS, row_of(folder, UNITS, "right_soleus"), "max_isometric_force_N"))
-    assert "inside its range [2721, 4083]" in problem and "found 5000" in problem
+    assert "inside its range [5442, 8166]" in problem and "found 9000" in problem
 
 
 def test_low_above_high_is_reported_at_low(tmp_path):
     folder = copy_human(tmp_path)
-    replace_in(folder, UNITS, "right_soleus,right,soleus,3402,2721,4083", "right_soleus,right,soleus,3402,4100,4083")
+    replace_in(folder, UNITS, "right_soleus,right,soleus,6804,5442,8166", "right_soleus,right,soleus,6804,8200,8166")
     problem = only_problem(folder)
     assert problem.startswith(where(folder, UNITS, row_of(folder, UNITS, "right_soleus"), "max_isometric_force_N_low"))
 
