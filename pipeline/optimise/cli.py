@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import shlex
 import sys
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import yaml
@@ -100,7 +100,20 @@ def _spec(args, config: dict, energy_limit_J: float) -> EvaluatorSpec:
     return EvaluatorSpec(factory, kwargs)
 
 
-def run_evolve(args) -> int:
+@dataclass(frozen=True)
+class EvolvePlan:
+    """What ``evolve`` runs for its options: the search, its objective, where it writes, how."""
+
+    run: RunConfig
+    spec: EvaluatorSpec
+    out: str
+    checkpoint: Path
+    workers: int
+    command: str
+
+
+def evolve_plan(args) -> EvolvePlan:
+    """The search that ``evolve``'s parsed options (``args``, over its ``--config`` file) ask for."""
     config = _read_config(args.config, EVOLVE_KEYS)
     genome = _merged(args, config, "genome")
     start = _merged(args, config, "start", "shaped" if genome else "random")
@@ -147,10 +160,15 @@ def run_evolve(args) -> int:
     spec = _spec(args, config, _merged(args, config, "energy_limit", energy_default))
     checkpoint = _merged(args, config, "checkpoint") or default_checkpoint_path(out)
     command = "python -m pipeline " + shlex.join(getattr(args, "argv", None) or sys.argv[1:])
-    result = evolve(run, spec, out, workers=int(_merged(args, config, "workers", 1)), checkpoint=checkpoint,
-                    resume=not args.no_resume, quiet=args.quiet, command=command)
+    return EvolvePlan(run, spec, out, Path(checkpoint), int(_merged(args, config, "workers", 1)), command)
+
+
+def run_evolve(args) -> int:
+    plan = evolve_plan(args)
+    result = evolve(plan.run, plan.spec, plan.out, workers=plan.workers, checkpoint=plan.checkpoint,
+                    resume=not args.no_resume, quiet=args.quiet, command=plan.command)
     print(f"best {result.best_fitness_m:.4g} m at generation {result.history[-1].generation} "
-          f"({result.evaluations} evaluations): {Path(out) / 'best.json'}")
+          f"({result.evaluations} evaluations): {Path(plan.out) / 'best.json'}")
     return 0
 
 
