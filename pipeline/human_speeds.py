@@ -23,8 +23,9 @@ caller passes that replay in: `pipeline.commands.human_speeds`) into ``OUT/runs/
   Winter's pattern (`gait_figures.joint_pattern`), over its strides from 3 s;
 - the walking test as the search recorded it, not re-run (`search_record`): a ``cost_at_speed``
   search with ``walking_test`` scores a gait that passed it 2 + 1/(1 + C) > 2. Its verdict also
-  asks that the replay reach the energy limit and score as the search did (`replay_matches`, the
-  costs within 1 %): otherwise the search's record is not of the gait that replays.
+  asks that the search ran on this body (`same_body`: the file's ``morphology_sha256``) and that
+  the replay reach the energy limit and score as the search did (`replay_matches`, the costs
+  within 1 %): otherwise the search's record is not of the gait that replays.
 
 A run that ends before the window starts has no window: its speed, costs and ratio are None and
 its note says why (it is judged, not an error).
@@ -62,6 +63,7 @@ from pipeline.cost_at_speed import (DEFAULT_SPEED_TOLERANCE, DEFAULT_WINDOW_STAR
 from pipeline.errors import ProblemsError, UserError
 from pipeline.files import atomic_write_json, atomic_write_text
 from pipeline.gait import gait_metrics
+from pipeline.optimise.checkpoint import hash_folder
 from pipeline.report import NET, GateSettings, judge_gate
 from pipeline.settings import SimulationSettings
 
@@ -133,11 +135,13 @@ def missing_speeds(gaits: Mapping[float, object], grid: Sequence[float] = GRID_S
 @dataclass(frozen=True)
 class SearchRecord:
     """What a gait file says of its search: the score (``fitness_m``), the cost-at-speed
-    objective's target (m s⁻¹) and whether its walking test ran inside (None: not recorded)."""
+    objective's target (m s⁻¹), whether its walking test ran inside and the body's digest (None:
+    not recorded)."""
 
     fitness: float | None
     target_speed_m_per_s: float | None
     walking_test_inside: bool | None
+    morphology_sha256: str | None = None  # the body the search ran on (`optimise.checkpoint.hash_folder`)
 
     @property
     def walking_test(self) -> str:
@@ -172,12 +176,15 @@ def search_record(gait_file: str | Path) -> SearchRecord:
         raise UserError(f"{gait_file}: expected a gait file (JSON), could not read it: {exc}") from exc
     fitness = data.get("fitness_m") if isinstance(data, dict) else None
     fitness = float(fitness) if isinstance(fitness, (int, float)) and math.isfinite(fitness) else None
+    evaluator = ((data.get("settings") or {}).get("evaluator") or {}) if isinstance(data, dict) else {}
+    body = evaluator.get("morphology_sha256")
+    body = body if isinstance(body, str) else None
     kwargs = _objective_kwargs(data)
     if kwargs is None:
-        return SearchRecord(fitness, None, None)
+        return SearchRecord(fitness, None, None, body)
     target = kwargs.get("target_speed_m_per_s")
     return SearchRecord(fitness, float(target) if isinstance(target, (int, float)) else None,
-                        bool(kwargs.get("walking_test", False)))
+                        bool(kwargs.get("walking_test", False)), body)
 
 
 def check_gaits(gaits: Mapping[float, str | Path]) -> dict[float, SearchRecord]:
@@ -241,6 +248,7 @@ class SpeedRow:
     search_cost_J_per_kg_m: float | None
     replayed_score: float | None
     replay_matches_search: bool | None
+    searched_on_this_body: bool | None
     cost_basis: str
     note: str = ""
 
@@ -333,6 +341,22 @@ def replay_matches(record: SearchRecord, replayed_score: float | None) -> bool |
     return abs((1.0 / (replayed_score - 2.0) - 1.0) / searched - 1.0) <= REPLAY_COST_TOLERANCE
 
 
+def same_body(record: SearchRecord, morphology_dir: str | Path | None) -> bool | None:
+    """Whether the search ran on ``morphology_dir``'s body as it is now (the gait file's
+    ``morphology_sha256`` against `optimise.checkpoint.hash_folder`); None if either is unknown."""
+    if record.morphology_sha256 is None or morphology_dir is None or not Path(morphology_dir).is_dir():
+        return None
+    return hash_folder(morphology_dir) == record.morphology_sha256
+
+
+def body_note(record: SearchRecord, morphology_dir: str | Path | None) -> str:
+    """A note when the search ran on another body than ``morphology_dir``'s now, else ""."""
+    if same_body(record, morphology_dir) is not False:
+        return ""
+    return (f"searched on another body: the gait file's morphology_sha256 {record.morphology_sha256[:12]}… is not "
+            f"{morphology_dir}'s {hash_folder(morphology_dir)[:12]}… now")
+
+
 def _note(costs: dict, net: float | None, relation: metabolism.NetCostRelation, end_s: float, stop_reason: str,
           start_s: float) -> str:
     """Why a row lacks a number: no window, no Umberger cost, or a speed outside the measured rows."""
@@ -363,7 +387,8 @@ def judge_run(target_speed_m_per_s: float, gait_file: str | Path, run_dir: str |
     costs = costs or {}
     speed = costs.get("speed_m_per_s")
     net, ratio = measured_net(speed, costs.get("umberger"), relation)
-    note = _note(costs, net, relation, end, str(summary.get("stop_reason")), start_s)
+    note = "; ".join(n for n in (_note(costs, net, relation, end, str(summary.get("stop_reason")), start_s),
+                                 body_note(record, summary.get("morphology"))) if n)
     numbers = gait_numbers(traj, mass, leg, start_s) if costs else {"n_strides": 0}
     error = costs.get("speed_error")
     return SpeedRow(
@@ -379,6 +404,7 @@ def judge_run(target_speed_m_per_s: float, gait_file: str | Path, run_dir: str |
         walking_test=record.walking_test, search_fitness=record.fitness,
         search_cost_J_per_kg_m=record.search_cost_J_per_kg_m, replayed_score=costs.get("score"),
         replay_matches_search=replay_matches(record, costs.get("score")),
+        searched_on_this_body=same_body(record, summary.get("morphology")),
         cost_basis=cost_basis(model.muscle_model, model.energetics), note=note)
 
 
@@ -470,16 +496,19 @@ def _walk_check(name: str, threshold: str, value: float | None, passes, unit: st
 
 
 def walking_test_check(row: SpeedRow | None, speed: float = WALK_SPEED_M_PER_S) -> Check:
-    """The walking test as the search recorded it (not re-run), and the replay reaching the energy
-    limit and scoring as in the search (else the record is not this replay's)."""
+    """The walking test as the search recorded it (not re-run), the search on this body, and the
+    replay reaching the energy limit and scoring as in the search (else the record is not this replay's)."""
     name = f"{speed_text(speed)} m/s gait passes the walking test"
-    threshold = (f"'{PASSED_IN_SEARCH}' (cost-at-speed score > 2 with the walking test inside), the replay "
-                 f"reaching the energy limit and its cost within {100 * REPLAY_COST_TOLERANCE:g} % of the search's")
+    threshold = (f"'{PASSED_IN_SEARCH}' (cost-at-speed score > 2 with the walking test inside) on this body, "
+                 f"the replay reaching the energy limit and its cost within {100 * REPLAY_COST_TOLERANCE:g} % of the "
+                 f"search's")
     if row is None:
         return Check(name, "missing: no gait at this speed", threshold, False)
     problems = []
     if row.stop_reason != "energy_limit":
         problems.append(f"the replay stops at {row.run_end_s:.2f} s ({row.stop_reason})")
+    if row.searched_on_this_body is False:
+        problems.append("the search ran on another body (the gait file's morphology_sha256 is not the body's now)")
     if row.replay_matches_search is False:
         score = "none" if row.replayed_score is None else f"{row.replayed_score:.4f}"
         problems.append(f"the replay scores {score}, the search {row.search_fitness:.4f}")

@@ -81,7 +81,7 @@ BASE = hs.SpeedRow(
     measured_net_J_per_kg_m=2.0, ratio_model_to_measured=1.5, stride_frequency_Hz=0.9, duty_factor=0.6, n_strides=5,
     plantarflexion_late_stance_deg=15.0, knee_flexion_early_stance_deg=15.0, rms_hip_deg=5.0, rms_knee_deg=5.0,
     rms_ankle_deg=5.0, walking_test=hs.PASSED_IN_SEARCH, search_fitness=2.25, search_cost_J_per_kg_m=3.0,
-    replayed_score=2.25, replay_matches_search=True, cost_basis=hs.COST_BASIS)
+    replayed_score=2.25, replay_matches_search=True, searched_on_this_body=True, cost_basis=hs.COST_BASIS)
 
 
 def _grid(costs, ratios=None):
@@ -158,6 +158,8 @@ def test_the_walking_test_passes_only_if_passed_in_search_and_the_replay_walks_a
     fell = _check(_walk(stop_reason="fall", run_end_s=1.6), name)
     assert not fell.passes and "the replay stops at 1.60 s (fall)" in fell.measured
     assert not _check(_walk(replay_matches_search=False), name).passes
+    assert not _check(_walk(searched_on_this_body=False), name).passes
+    assert _check(_walk(searched_on_this_body=None), name).passes  # not recorded: not held against it
 
 
 def test_without_a_1_3_gait_every_one_of_its_checks_fails_missing():
@@ -267,3 +269,19 @@ def test_the_command_names_the_folder_when_it_holds_no_speed_files(tmp_path, cap
     assert main(["human-speeds", "--genomes", str(tmp_path), "--out", str(tmp_path / "out")]) == 1
     err = capsys.readouterr().err
     assert str(tmp_path) in err and "speed_0.6.json" in err and "found no speed_<v>.json" in err
+
+
+def test_a_gait_searched_on_another_body_says_so(tmp_path):
+    from pipeline.optimise.checkpoint import hash_folder
+
+    path = _gait_file(tmp_path / "speed_1.3.json", 2.25)
+    data = json.loads(path.read_text())
+    data["settings"]["evaluator"]["morphology_sha256"] = hash_folder(HUMAN)
+    path.write_text(json.dumps(data))
+    assert hs.body_note(hs.search_record(path), HUMAN) == "" and hs.same_body(hs.search_record(path), HUMAN)
+    data["settings"]["evaluator"]["morphology_sha256"] = "0" * 64
+    path.write_text(json.dumps(data))
+    assert hs.body_note(hs.search_record(path), HUMAN).startswith("searched on another body: ")
+    assert hs.same_body(hs.search_record(path), HUMAN) is False
+    assert hs.body_note(hs.search_record(GH2010), HUMAN) == ""  # records no digest
+    assert hs.same_body(hs.search_record(GH2010), HUMAN) is None
