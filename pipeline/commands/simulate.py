@@ -16,11 +16,26 @@ from pipeline.simulate import Simulator, record_run
 
 
 def simulate_command(args) -> int:
+    warn_if_other_body(args.genome, args.morphology)
     settings, sources = settings_from_args(args, args.genome)
     evaluation = record_run(args.morphology, args.genome, settings, args.out, sources)
     print(f"{evaluation.stop_reason}: {evaluation.distance_m:.3f} m, {evaluation.metabolic_energy_J:.1f} J, "
           f"{evaluation.simulated_time_s:.2f} s simulated in {evaluation.wall_time_s:.2f} s -> {args.out}")
     return 0
+
+
+def warn_if_other_body(genome_path, morphology_dir) -> None:
+    """Say on stderr when the gait file was searched on another body than the morphology's now
+    (its recorded morphology_sha256): it may then not walk as its search scored it."""
+    import sys
+
+    from pipeline.human_speeds import body_note, search_record
+    try:
+        note = body_note(search_record(genome_path), morphology_dir)
+    except Exception:  # an unreadable file is reported by the replay itself
+        return
+    if note:
+        print(f"warning: {genome_path}: {note}", file=sys.stderr)
 
 
 SETTINGS_FLAGS = ("step_s", "energy_limit_J", "time_limit_s", "run_past_limit_s")
