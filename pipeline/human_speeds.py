@@ -593,14 +593,21 @@ MD_COLUMNS = ("target (m/s)", "gait file", "speed held (m/s)", "speed error (%)"
               "walking test", "note")
 
 
-def _md_row(r: SpeedRow) -> str:
+def table_cells(r: SpeedRow) -> tuple[str, ...]:
+    """One gait's cells under `MD_COLUMNS` (text; the gait file's name without markup), as
+    ``human_speeds.md`` and the human's species report show them."""
     rms = " / ".join(_fmt(getattr(r, f"rms_{j}_deg"), 1) for j in ("hip", "knee", "ankle"))
-    cells = (f"{speed_text(r.target_speed_m_per_s)}", f"`{Path(r.gait_file).name}`", _fmt(r.speed_m_per_s, 3),
-             _fmt(r.speed_error_percent, 1, True), _fmt(r.cost_umberger_J_per_kg_m),
-             _fmt(r.cost_minetti_alexander_J_per_kg_m), _fmt(r.measured_net_J_per_kg_m),
-             _fmt(r.ratio_model_to_measured), _fmt(r.stride_frequency_Hz, 3), _fmt(r.duty_factor, 3),
-             _fmt(r.plantarflexion_late_stance_deg, 1), _fmt(r.knee_flexion_early_stance_deg, 1), rms,
-             r.walking_test, r.note or "")
+    return (f"{speed_text(r.target_speed_m_per_s)}", Path(r.gait_file).name, _fmt(r.speed_m_per_s, 3),
+            _fmt(r.speed_error_percent, 1, True), _fmt(r.cost_umberger_J_per_kg_m),
+            _fmt(r.cost_minetti_alexander_J_per_kg_m), _fmt(r.measured_net_J_per_kg_m),
+            _fmt(r.ratio_model_to_measured), _fmt(r.stride_frequency_Hz, 3), _fmt(r.duty_factor, 3),
+            _fmt(r.plantarflexion_late_stance_deg, 1), _fmt(r.knee_flexion_early_stance_deg, 1), rms,
+            r.walking_test, r.note or "")
+
+
+def _md_row(r: SpeedRow) -> str:
+    cells = list(table_cells(r))
+    cells[1] = f"`{cells[1]}`"
     return "| " + " | ".join(c.replace("|", "/") for c in cells) + " |"
 
 

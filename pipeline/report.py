@@ -16,6 +16,11 @@
 lengths at each source file's vmax and specific tension, not re-optimised) the report shows that
 gait's cost under both conventions and their ratio, or why there is none (``--fibre-missing``).
 
+**The human at prescribed speeds** (issue 22): with ``--human-speeds DIR`` (the output folder of
+``python -m pipeline human-speeds``) the report gets a section on the muscle–tendon and reflex
+model's gaits: their table, verdicts and five figures (`pipeline.human_speeds_section`). Without
+it the report is as before.
+
 **Choosing a species' gait.** Among the candidates, the farthest walker (``summary.json``
 ``distance_m``: the hip's forward distance at the energy limit or the fall) of those that pass
 the walking test; if none passes, the farthest of all, reported as "no robust gait".
@@ -801,9 +806,26 @@ def gait_pattern_html(record: Mapping | None, analysis_dir: Path) -> str:
                       "published pattern (dashed) behind the model's mean ± SD across steady strides"))
 
 
+def _candidates_html(candidates: Sequence[Mapping], selected: str | None) -> str:
+    """The table of every candidate gait, the chosen one in bold."""
+    rows = []
+    for c in candidates:
+        m = c.get("metrics") or {}
+        s = c.get("search") or {}
+        rows.append([_Raw(f"<b>{_e(c['name'])}</b>" if c["name"] == selected else _e(c["name"])),
+                     s.get("start"), s.get("optimiser"), s.get("seed"), _fmt(s.get("fitness_m"), 2),
+                     _fmt(c.get("distance_m"), 2), c.get("stop_reason"), _fmt(c.get("energy_limit_J"), 0),
+                     _verdict(c.get("robust")), m.get("gait_label"), _fmt(m.get("speed_m_per_s"), 2),
+                     _fmt(m.get("cost_of_transport_J_per_m"), 0), _fmt(m.get("cost_of_transport_J_per_kg_m"), 2)])
+    return _table(["run", "start", "optimiser", "seed", "search fitness (m)", "distance (m)", "stop",
+                   "energy limit (J)", "walking test", "label", "speed (m/s)", "cost (J/m)", "cost (J/(kg m))"],
+                  rows, [False, False, False, True, True, True, False, True, False, False, True, True, True])
+
+
 def species_html(summary: Mapping, candidates: Sequence[Mapping], gate: ValidationGate,
-                 base_seed: int | None = None) -> str:
-    """The species report page (self-contained)."""
+                 base_seed: int | None = None, human_speeds_html: str = "") -> str:
+    """The species report page (self-contained); ``human_speeds_html``: the human's section on
+    issue 22's model (`pipeline.human_speeds_section`), before the candidates, if any."""
     name = summary["species"]
     chosen = next((c for c in candidates if c["name"] == summary.get("selected")), None)
     metrics = (chosen or {}).get("metrics") or {}
@@ -848,19 +870,10 @@ def species_html(summary: Mapping, candidates: Sequence[Mapping], gate: Validati
                                   ("fitness_curves.png", "Fitness of the chosen run's search")):
                 parts.append(_figure(adir / stem, caption))
             parts.append(gait_pattern_html(chosen.get("gait_pattern"), adir))
+    if human_speeds_html:
+        parts.append(human_speeds_html)
     parts.append("<h2>Every candidate gait</h2>")
-    rows = []
-    for c in candidates:
-        m = c.get("metrics") or {}
-        s = c.get("search") or {}
-        rows.append([_Raw(f"<b>{_e(c['name'])}</b>" if c["name"] == summary.get("selected") else _e(c["name"])),
-                     s.get("start"), s.get("optimiser"), s.get("seed"), _fmt(s.get("fitness_m"), 2),
-                     _fmt(c.get("distance_m"), 2), c.get("stop_reason"), _fmt(c.get("energy_limit_J"), 0),
-                     _verdict(c.get("robust")), m.get("gait_label"), _fmt(m.get("speed_m_per_s"), 2),
-                     _fmt(m.get("cost_of_transport_J_per_m"), 0), _fmt(m.get("cost_of_transport_J_per_kg_m"), 2)])
-    parts.append(_table(["run", "start", "optimiser", "seed", "search fitness (m)", "distance (m)", "stop",
-                         "energy limit (J)", "walking test", "label", "speed (m/s)", "cost (J/m)", "cost (J/(kg m))"],
-                        rows, [False, False, False, True, True, True, False, True, False, False, True, True, True]))
+    parts.append(_candidates_html(candidates, summary.get("selected")))
     with tempfile.TemporaryDirectory() as tmp:
         fig = _fitness_figure(candidates, Path(tmp))
         parts.append("<h2>Convergence</h2>" + (_figure(fig, "Best fitness against generation for every search run "
@@ -891,10 +904,12 @@ def write_species_report(run_dirs: Sequence[str | Path], morphology_dir: str | P
                          json_path: str | Path, *, name: str | None = None, human: Mapping | None = None,
                          baseline: bool = False, gate_settings: GateSettings = GateSettings(),
                          base_seed: int | None = None, fibre_run: str | Path | None = None,
-                         fibre_missing: str | None = None) -> dict:
+                         fibre_missing: str | None = None, human_speeds_dir: str | Path | None = None) -> dict:
     """Write one species' HTML report and ``species.json``; return the summary. ``fibre_run``:
     a run folder of one candidate's genome re-simulated with fibre muscle lengths
-    (`fibre_convention_effect`); ``fibre_missing``: why there is none."""
+    (`fibre_convention_effect`); ``fibre_missing``: why there is none. ``human_speeds_dir``: the
+    output folder of ``python -m pipeline human-speeds`` (the human's gaits at prescribed speeds
+    under issue 22's model), shown as a section of its own (`pipeline.human_speeds_section`)."""
     if not run_dirs:
         raise ReportError(["expected at least one run folder (candidate gait)"])
     metadata = {}
@@ -922,7 +937,13 @@ def write_species_report(run_dirs: Sequence[str | Path], morphology_dir: str | P
     summary["html"] = os.path.relpath(html_path, Path(json_path).parent)
     if base_seed is not None:
         summary["base_seed"] = int(base_seed)
-    atomic_write_text(html_path, species_html(summary, candidates, gate, base_seed))
+    speeds_html = ""
+    if human_speeds_dir is not None:
+        from pipeline import human_speeds_section  # it imports pipeline.human_speeds, which imports this module
+        speeds = human_speeds_section.load_human_speeds(human_speeds_dir)
+        summary["human_speeds"] = human_speeds_section.summary_record(speeds, human_speeds_dir, json_path)
+        speeds_html = human_speeds_section.section_html(speeds, human_speeds_dir)
+    atomic_write_text(html_path, species_html(summary, candidates, gate, base_seed, speeds_html))
     atomic_write_text(json_path, _json_text(summary))
     return summary
 

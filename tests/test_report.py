@@ -365,6 +365,80 @@ def test_species_report_says_why_there_is_no_fibre_convention_cost(tmp_path):
     assert "no candidate gait simulated the fibre run's genome file" in summary["fibre_convention"]["reason"]
 
 
+def _human_speeds_folder(folder):
+    """A hand-made ``human-speeds --out`` folder: two gaits (1.0 and 1.3 m/s), the verdicts
+    `human_speeds.verdicts` gives them, and two of the five figures (placeholder bytes)."""
+    from dataclasses import asdict, replace
+
+    from pipeline import human_speeds as hs
+
+    row = hs.SpeedRow(
+        target_speed_m_per_s=1.0, gait_file="/x/speed_1.0.json", run_dir="r", muscle_model="muscle_tendon",
+        energetics="umberger2003", stop_reason="energy_limit", run_end_s=10.0, window_start_s=3.0,
+        window_end_s=10.0, speed_m_per_s=1.012, speed_error_percent=1.2, cost_umberger_J_per_kg_m=3.21,
+        cost_minetti_alexander_J_per_kg_m=2.5, cost_activation_maintenance_J_per_kg_m=1.5,
+        cost_shortening_J_per_kg_m=0.9, cost_work_J_per_kg_m=0.8, measured_net_J_per_kg_m=2.0,
+        ratio_model_to_measured=1.6, stride_frequency_Hz=0.9, duty_factor=0.6, n_strides=5,
+        plantarflexion_late_stance_deg=15.0, knee_flexion_early_stance_deg=15.0, rms_hip_deg=5.0, rms_knee_deg=6.0,
+        rms_ankle_deg=7.0, walking_test=hs.PASSED_IN_SEARCH, search_fitness=2.25, search_cost_J_per_kg_m=3.21,
+        replayed_score=2.25, replay_matches_search=True, searched_on_this_body=True, cost_basis=hs.COST_BASIS)
+    rows = [row, replace(row, target_speed_m_per_s=1.3, gait_file="/x/speed_1.3.json", speed_m_per_s=1.31,
+                         cost_umberger_J_per_kg_m=4.56, note="a note")]
+    checks = hs.verdicts(rows)
+    folder.mkdir(parents=True)
+    (folder / "human_speeds.json").write_text(json.dumps({
+        "cost_basis": hs.COST_BASIS, "net_relation": "hand-made net relation", "missing_m_per_s": [0.6, 0.8],
+        "rows": [asdict(r) for r in rows], "checks": [asdict(c) for c in checks]}))
+    for name in ("cost_speed.png", "joint_pattern.png"):
+        (folder / name).write_bytes(b"\x89PNG placeholder")
+    return folder, rows, checks
+
+
+def test_the_humans_report_shows_the_muscle_tendon_section_only_when_given_its_folder(tmp_path):
+    from pipeline import human_speeds_section as section
+
+    run = make_run(tmp_path / "human" / "runs" / "shipped-best", speed=1.3, cost_J_per_m=120.0)
+    speeds, rows, checks = _human_speeds_folder(tmp_path / "human" / "human_speeds")
+    html, js = tmp_path / "out" / "human.html", tmp_path / "out" / "human.json"
+    assert main(["report", "species", str(run), "--name", "human", "--baseline", "--html", str(html),
+                 "--json", str(js), "--human-speeds", str(speeds)]) == 0
+    text = html.read_text()
+    heading = f"<h2>{html_escape(section.HEADING)}</h2>"
+    assert text.index("Best gait") < text.index(heading) < text.index("Every candidate gait")
+    assert "Muscle–tendon and reflex model (issue 22)" == section.HEADING
+    part = text[text.index(heading):text.index("Every candidate gait")]
+    assert html_escape(f"Cost basis: {section.hs.COST_BASIS}") in part and "3 s to the end of the run" in part
+    assert "hand-made net relation" in part and "Missing speeds: 0.6, 0.8 m/s" in part
+    for column in section.hs.MD_COLUMNS:
+        assert f"<th>{html_escape(column)}</th>" in part
+    assert "<code>speed_1.3.json</code>" in part and '<td class="num">4.56</td>' in part  # the file's name only
+    assert '<td class="num">5.0 / 6.0 / 7.0</td>' in part and "/x/" not in part
+    passed = sum(c.passes for c in checks)
+    assert f"Verdicts: {passed} of {len(checks)} pass" in part and 0 < passed < len(checks)
+    assert all(html_escape(c.name) in part and html_escape(c.measured) in part for c in checks)
+    assert part.count("data:image/png;base64,") == 2  # the two figures there, embedded
+    for name, caption in section.FIGURES:
+        present = name in ("cost_speed.png", "joint_pattern.png")
+        assert (f"({html_escape(caption)}: not available)" in part) is not present
+    saved = json.loads(js.read_text())["human_speeds"]
+    assert saved == {"folder": "../human/human_speeds", "cost_basis": section.hs.COST_BASIS,
+                     "checks_passed": passed, "checks": len(checks), "missing_m_per_s": [0.6, 0.8]}
+
+    assert main(["report", "species", str(run), "--name", "human", "--baseline", "--html", str(html),
+                 "--json", str(js)]) == 0  # without the folder: no section, no key
+    assert section.HEADING not in html.read_text() and "human_speeds" not in json.loads(js.read_text())
+
+
+def test_the_muscle_tendon_section_names_a_folder_without_human_speeds_json(tmp_path):
+    run = make_run(tmp_path / "human" / "runs" / "shipped-best", speed=1.3, cost_J_per_m=120.0)
+    html = tmp_path / "human.html"
+    with pytest.raises(report.ReportError, match="human_speeds.json: expected the output of python -m pipeline "
+                                                 "human-speeds"):
+        report.write_species_report([run], None, html, tmp_path / "human.json", name="human", baseline=True,
+                                    human_speeds_dir=tmp_path / "empty")
+    assert not html.exists()
+
+
 # --- comparison
 
 

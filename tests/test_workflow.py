@@ -51,11 +51,17 @@ def shipped_species(cfg, species):
     return [s for s in species if (ROOT / cfg["morphologies"] / s / cfg["genomes"]["shipped"]).is_file()]
 
 
+def human_speed_gaits(folder: Path) -> list[Path]:
+    """The ``speed_<v>.json`` gaits (issue 22) in a genomes folder: rule human_speeds replays them."""
+    return sorted(p for p in folder.glob("speed_*.json") if re.fullmatch(r"speed_\d+(\.\d+)?\.json", p.name))
+
+
 def expected_jobs(cfg) -> dict[str, int]:
     """The graph the rules promise: per species one validation, one settings file, one screen
     of size/chunk chunks (screened starts only) and its merge; one evolve per start x
     optimiser x trial; per candidate gait (each evolve, plus each species' own shipped gait) a
-    simulation, a walking test and an analysis; a report per species; one comparison."""
+    simulation, a walking test and an analysis; a report per species; one comparison; with the
+    baseline's speed_<v>.json gaits shipped, one human_speeds."""
     species = species_of(cfg)
     search = cfg["search"]
     runs = len(search["starts"]) * len(search["optimisers"]) * search["trials"]
@@ -71,6 +77,8 @@ def expected_jobs(cfg) -> dict[str, int]:
     fibre = len(shipped_species(cfg, species)) if (cfg.get("fibre_convention") or {}).get("run") else 0
     if fibre:  # every shipped species here has fibre lengths: its shipped gait under the fibre convention
         counts.update(fibre_settings=1, simulate_fibre=fibre, analyse_fibre=fibre)
+    if human_speed_gaits(ROOT / cfg["morphologies"] / cfg["baseline"] / "genomes"):
+        counts["human_speeds"] = 1
     return counts
 
 
@@ -481,3 +489,45 @@ def test_only_the_humans_gaits_are_analysed_beside_the_published_joint_angle_pat
     others = [a for a in analyses if "/human/" not in a]
     assert human and all("--gait-pattern morphologies/human/published/gait_pattern.csv" in h for h in human)
     assert others and not any("--gait-pattern" in o for o in others)
+
+
+def _target_and_reports(folder, results):
+    """A dry run of the default config over ``folder``: its job counts, the default target's
+    files (rule all's inputs) and each species report's command."""
+    result = snakemake("-n", "-p", "--configfile", "config/default.yaml", "--config", f"morphologies={folder}",
+                       f"results={results}")
+    assert result.returncode == 0, result.stderr + result.stdout
+    target = re.search(r"^rule all:\n\s+input: (.*)$", result.stdout, re.M).group(1).split(", ")
+    reports = dict(re.findall(r"-m pipeline report species .*? --name (\S+) (.*?)(?:\n|$)", result.stdout))
+    return job_counts(result.stdout), target, reports, result.stdout
+
+
+def test_the_humans_shipped_speed_gaits_are_replayed_into_its_report_only_when_there_are_some(tmp_path):
+    """Issue 22 item 6: with a speed_<v>.json in the baseline's genomes, rule human_speeds runs
+    the human-speeds command on them into results/<baseline>/human_speeds, the default target
+    holds that folder and only the human's species report gets --human-speeds; without one there
+    is no such job and the target is the same less that folder."""
+    folder = tmp_path / "morphologies"
+    folder.mkdir()
+    for name in ("human", "al288-1"):
+        shutil.copytree(ROOT / "morphologies" / name, folder / name)
+    genomes = folder / "human" / "genomes"
+    for shipped in human_speed_gaits(genomes):
+        shipped.unlink()
+    results = tmp_path / "results"
+    speeds_dir = f"{results}/human/human_speeds"
+    counts, target, reports, _ = _target_and_reports(folder, results)
+    assert "human_speeds" not in counts and speeds_dir not in target
+    assert not any("--human-speeds" in r for r in reports.values()) and set(reports) == {"human", "al288-1"}
+
+    shutil.copy(genomes / "walk_1.3.json", genomes / "speed_1.3.json")  # a dry run reads only its name
+    (genomes / "speed_fast.json").write_text("{}")  # not a speed_<v>.json: the command ignores it, and so the rule
+    with_gait, target_with, reports_with, stdout = _target_and_reports(folder, results)
+    assert with_gait == {**counts, "human_speeds": 1}
+    assert target_with == target[:2] + [speeds_dir] + target[2:]
+    assert f"-m pipeline human-speeds --genomes {genomes} --morphology {folder}/human --out {speeds_dir} > " \
+           f"{results}/logs/human_speeds.log 2>&1" in stdout
+    job = stdout[stdout.index("rule human_speeds:"):]
+    assert job.split("\n")[1].strip() == f"input: {genomes}/speed_1.3.json, {results}/human/validation.txt"
+    assert f" --human-speeds {speeds_dir} " in reports_with["human"] and "--human-speeds" not in reports_with["al288-1"]
+

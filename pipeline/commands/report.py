@@ -24,7 +24,7 @@ def species_command(args) -> int:
     summary = write_species_report(args.runs, args.morphology, args.html, args.json, name=args.name, human=human,
                                    baseline=args.baseline, gate_settings=_gate_settings(args),
                                    base_seed=args.base_seed, fibre_run=args.fibre_run,
-                                   fibre_missing=args.fibre_missing)
+                                   fibre_missing=args.fibre_missing, human_speeds_dir=args.human_speeds)
     print(f"{summary['species']}: {summary['gait_label']} ({summary['selection_rule']}); "
           f"human validation gate {summary['gate']['summary']} -> {args.html}")
     return 0
@@ -87,6 +87,9 @@ def register_cli(subparsers) -> None:
                        help="a candidate's genome re-simulated with model.muscle_length_convention: fibre "
                             "(summary.json, analysis/): the report shows its cost beside the whole-muscle one")
     fibre.add_argument("--fibre-missing", metavar="REASON", help="why there is no fibre-convention run (shown)")
+    s.add_argument("--human-speeds", metavar="DIR",
+                   help="output folder of python -m pipeline human-speeds (human_speeds.json, figures): the human's "
+                        "report shows its table, verdicts and figures in a section on issue 22's model")
     _gate_options(s)
     s.set_defaults(func=species_command)
 

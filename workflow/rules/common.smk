@@ -433,12 +433,38 @@ def history_option(wildcards, input):
     return f"--history {input.history}" if "history" in input.keys() else ""
 
 
+# ---------------------------------------------------------------------------------------
+# the human at prescribed speeds (issue 22): the baseline's shipped speed_<v>.json gaits
+# (muscle-tendon units, reflex control) replayed and judged by `python -m pipeline human-speeds`;
+# only when some are shipped (found at parse time), else no job and nothing in the target
+
+HUMAN_GENOMES = MORPHOLOGIES / BASELINE / "genomes"
+HUMAN_SPEED_FILE = re.compile(r"^speed_(\d+(?:\.\d+)?)\.json$")  # pipeline.human_speeds.SPEED_FILE
+HUMAN_WALK_FILE = HUMAN_GENOMES / "walk_1.3.json"  # the command's gait at 1.3 m/s when there is no speed_1.3.json
+HUMAN_SPEED_GAITS = sorted(str(p) for p in HUMAN_GENOMES.glob("speed_*.json") if HUMAN_SPEED_FILE.match(p.name))
+HUMAN_SPEEDS_DIR = f"{RESULTS}/{BASELINE}/human_speeds"
+
+
+def human_speeds_inputs(wildcards):
+    """The gait files the command reads (none: it would exit 1 naming the folder; walk_1.3.json
+    only beside speed files and without one at 1.3 m/s) and the baseline's validation (its tables)."""
+    speeds = {float(HUMAN_SPEED_FILE.match(Path(p).name)[1]) for p in HUMAN_SPEED_GAITS}
+    walk = [str(HUMAN_WALK_FILE)] if speeds and 1.3 not in speeds and HUMAN_WALK_FILE.is_file() else []
+    return {"gaits": HUMAN_SPEED_GAITS + walk, "validation": f"{RESULTS}/{BASELINE}/validation.txt"}
+
+
+def human_speeds_option(wildcards, input):
+    return f"--human-speeds {input.human_speeds}" if "human_speeds" in input.keys() else ""
+
+
 def species_report_inputs(wildcards):
     runs = candidate_runs(wildcards.species)
     inputs = {"analyses": [f"{run_dir(wildcards.species, r)}/analysis" for r in runs],
               "metadata": str(MORPHOLOGIES / wildcards.species / "metadata.yaml")}
     if wildcards.species in FIBRE_SPECIES:
         inputs["fibre"] = f"{fibre_dir(wildcards.species)}/analysis"
+    if wildcards.species == BASELINE and HUMAN_SPEED_GAITS:
+        inputs["human_speeds"] = HUMAN_SPEEDS_DIR
     if wildcards.species != BASELINE:  # the human first: every other report shows its gate
         inputs["human"] = species_json(BASELINE)
     return inputs
@@ -472,7 +498,8 @@ COMPARISON = {"html": f"{RESULTS}/comparison/comparison.html", "csv": f"{RESULTS
 
 def final_outputs():
     speed_grid = [f"{RESULTS}/comparison/speed_grid.csv"] if config["speed_grid"]["run"] else []
-    return [COMPARISON["html"], COMPARISON["csv"]] + speed_grid + [species_html(s) for s in SPECIES]
+    human_speeds = [HUMAN_SPEEDS_DIR] if HUMAN_SPEED_GAITS else []
+    return [COMPARISON["html"], COMPARISON["csv"]] + speed_grid + human_speeds + [species_html(s) for s in SPECIES]
 
 
 def speed_grid_inputs(wildcards):

@@ -1,5 +1,28 @@
 # One report per species (the human's first: every other species' report shows its gate),
-# then the comparison across species.
+# then the comparison across species. The human's report shows its shipped gaits at prescribed
+# speeds under issue 22's model when there are any (rule human_speeds).
+
+
+rule human_speeds:
+    input:
+        unpack(human_speeds_inputs),
+    output:
+        report(directory(HUMAN_SPEEDS_DIR), patterns=["{name}.png"], caption="../report/human_speeds.rst",
+               category="Human at prescribed speeds"),
+    params:
+        genomes=str(HUMAN_GENOMES),
+        folder=str(MORPHOLOGIES / BASELINE),
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=2000,
+    log:
+        f"{RESULTS}/logs/human_speeds.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/human_speeds.tsv"
+    shell:
+        "{PIPELINE} human-speeds --genomes {params.genomes} --morphology {params.folder} --out {output}"
+        " > {log} 2>&1"
 
 
 rule species_report:
@@ -16,6 +39,7 @@ rule species_report:
         gate=gate_options(),
         seed=config["seed"],
         fibre=fibre_option,
+        human_speeds=human_speeds_option,
     threads: 1
     resources:
         runtime=15,
@@ -26,7 +50,8 @@ rule species_report:
         f"{RESULTS}/benchmarks/species_report/{{species}}.tsv"
     shell:
         "{PIPELINE} report species {params.runs} --morphology {params.folder} --name {wildcards.species}"
-        " {params.who} {params.gate} --base-seed {params.seed} {params.fibre} --html {output.html} --json {output.json}"
+        " {params.who} {params.gate} --base-seed {params.seed} {params.fibre} {params.human_speeds}"
+        " --html {output.html} --json {output.json}"
         " > {log} 2>&1"
 
 
