@@ -48,6 +48,8 @@ walking_test:
   run: true
 fibre_convention:  # each shipped gait re-simulated with fibre muscle lengths: its cost beside the whole-muscle one
   run: true
+human_speeds:  # the muscle-tendon human's shipped speed_<v>.json gaits replayed and judged (issue 22)
+  run: true
 analysis:
   animation: true
   fps: 15

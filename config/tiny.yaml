@@ -40,6 +40,8 @@ simulation:
 simulation_from_genome: true
 walking_test:
   run: true
+human_speeds:  # off: the tests' and CI's end-to-end runs skip replaying the shipped speed_<v>.json gaits
+  run: false
 analysis:
   animation: false
   fps: 10

@@ -77,7 +77,8 @@ def expected_jobs(cfg) -> dict[str, int]:
     fibre = len(shipped_species(cfg, species)) if (cfg.get("fibre_convention") or {}).get("run") else 0
     if fibre:  # every shipped species here has fibre lengths: its shipped gait under the fibre convention
         counts.update(fibre_settings=1, simulate_fibre=fibre, analyse_fibre=fibre)
-    if human_speed_gaits(ROOT / cfg["morphologies"] / cfg["baseline"] / "genomes"):
+    speeds_on = (cfg.get("human_speeds") or {}).get("run", True)  # the schema's default: on
+    if speeds_on and human_speed_gaits(ROOT / cfg["morphologies"] / cfg["baseline"] / "genomes"):
         counts["human_speeds"] = 1
     return counts
 
@@ -530,4 +531,10 @@ def test_the_humans_shipped_speed_gaits_are_replayed_into_its_report_only_when_t
     job = stdout[stdout.index("rule human_speeds:"):]
     assert job.split("\n")[1].strip() == f"input: {genomes}/speed_1.3.json, {results}/human/validation.txt"
     assert f" --human-speeds {speeds_dir} " in reports_with["human"] and "--human-speeds" not in reports_with["al288-1"]
+    off = tmp_path / "off.yaml"  # human_speeds.run false (config/tiny.yaml's): no job even with gaits shipped
+    off.write_text("human_speeds: {run: false}\n")
+    result = snakemake("-n", "-p", "--configfile", "config/default.yaml", str(off), "--config",
+                       f"morphologies={folder}", f"results={results}")
+    assert result.returncode == 0, result.stderr + result.stdout
+    assert job_counts(result.stdout) == counts and "--human-speeds" not in result.stdout
 

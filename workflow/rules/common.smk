@@ -441,7 +441,8 @@ def history_option(wildcards, input):
 HUMAN_GENOMES = MORPHOLOGIES / BASELINE / "genomes"
 HUMAN_SPEED_FILE = re.compile(r"^speed_(\d+(?:\.\d+)?)\.json$")  # pipeline.human_speeds.SPEED_FILE
 HUMAN_WALK_FILE = HUMAN_GENOMES / "walk_1.3.json"  # the command's gait at 1.3 m/s when there is no speed_1.3.json
-HUMAN_SPEED_GAITS = sorted(str(p) for p in HUMAN_GENOMES.glob("speed_*.json") if HUMAN_SPEED_FILE.match(p.name))
+HUMAN_SPEED_GAITS = (sorted(str(p) for p in HUMAN_GENOMES.glob("speed_*.json") if HUMAN_SPEED_FILE.match(p.name))
+                     if config["human_speeds"]["run"] else [])  # human_speeds.run false: none
 HUMAN_SPEEDS_DIR = f"{RESULTS}/{BASELINE}/human_speeds"
 
 

@@ -254,6 +254,19 @@ properties:
         default: false
         description: Re-simulate each species' shipped gait under the fibre convention.
 
+  human_speeds:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      The muscle-tendon and reflex human at prescribed speeds (issue 22): the baseline's shipped
+      genomes/speed_<v>.json gaits replayed and judged by `python -m pipeline human-speeds`, shown
+      in the baseline's species report. Only when such gaits are shipped.
+    properties:
+      run:
+        type: boolean
+        default: true
+        description: Replay and judge the shipped speed_<v>.json gaits (about 10 s a gait).
   analysis:
     type: object
     additionalProperties: false
