@@ -611,6 +611,14 @@ def _md_row(r: SpeedRow) -> str:
     return "| " + " | ".join(c.replace("|", "/") for c in cells) + " |"
 
 
+def _shown_path(path) -> str:
+    """``path`` relative to the working directory when inside it (a report reads the same in any checkout)."""
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
 def markdown(rows: Sequence[SpeedRow], checks: Sequence[Check], missing: Sequence[float],
              relation: metabolism.NetCostRelation, figures: Sequence[str] = ()) -> str:
     """``human_speeds.md``: what was judged, the table and the verdict list."""
@@ -619,7 +627,7 @@ def markdown(rows: Sequence[SpeedRow], checks: Sequence[Check], missing: Sequenc
              f"Each gait replayed as `python -m pipeline simulate morphologies/human <file> --out R` does. Cost: "
              f"{COST_BASIS} (the cost-at-speed objective's window: {WINDOW_START_S:g} s to the end of the run), "
              f"J/kg/m; Minetti & Alexander 1997 on the same fibres beside it. Measured net: {relation.name} "
-             f"({relation.status}, `{relation.path}`, {relation.speeds_m_per_s[0]:.2f}–{relation.speeds_m_per_s[-1]:.2f} "
+             f"({relation.status}, `{_shown_path(relation.path)}`, {relation.speeds_m_per_s[0]:.2f}–{relation.speeds_m_per_s[-1]:.2f} "
              f"m/s), read linearly at the speed held, no value outside its rows. Stride frequency and duty factor: "
              f"whole strides from {WINDOW_START_S:g} s (the first dropped as transient); landmarks and RMS "
              f"against Winter: the {SIDE} leg's strides from {WINDOW_START_S:g} s. Walking test: as the search "

@@ -259,7 +259,7 @@ def test_a_derived_morphology_gets_a_gait_that_passes_the_walking_test(tmp_path)
     override.write_text(yaml.safe_dump({
         "morphologies": str(folder), "results": str(results), "species": ["human", "human-0.9"],
         "search": {**config_of("default")["search"], "generations": 1, "cmaes_popsize": 2},
-        "analysis": {"animation": False, "fps": 10}}))
+        "analysis": {"animation": False, "fps": 10}, "human_speeds": {"run": False}}))
     result = snakemake("--cores", "2", "--configfile", "config/default.yaml", str(override), timeout=1200)
     assert result.returncode == 0, result.stderr[-5000:]
     rows = {r["species"]: r for r in rows_of(results / "comparison" / "comparison.csv")}
@@ -317,7 +317,7 @@ def test_the_speed_grid_runs_and_puts_its_curves_in_the_comparison(tmp_path):
         "morphologies": str(folder), "results": str(results), "species": ["human"],
         "genomes": {**cfg["genomes"], "try_shipped_best": False},
         "search": {**cfg["search"], "generations": 0, "cmaes_popsize": 2},
-        "analysis": {"animation": False, "fps": 10},
+        "analysis": {"animation": False, "fps": 10}, "human_speeds": {"run": False},
         "speed_grid": {**cfg["speed_grid"], "run": True, "human_speeds_m_per_s": [0.76, 1.2], "generations": 0,
                        "popsize": 2}}))
     result = snakemake("--cores", "2", "--configfile", "config/default.yaml", str(override), timeout=1200)
