@@ -47,7 +47,11 @@ Its violation becomes
     V = W · (conditions not passed) / (conditions)      (W = ``WALKING_TEST_WEIGHT`` = 0.5)
 
 counting the reference's own watch past the limit as a condition, so a gait that survives more
-of the test ranks higher; a run infeasible at the reference gets V + W (its other conditions
+of the test ranks higher (with ``walking_test_grade`` every condition is run and a failed one
+still earns a part, `condition_credit`: GRADED_CREDIT × how far it got — its distance against the
+reference's, or the reference's time upright past the limit against the 2 s asked — so that among
+gaits failing the same conditions the nearer ones rank higher, which a pass/fail count cannot
+show CMA-ES); a run infeasible at the reference gets V + W (its other conditions
 unrun, counted as failed). Every walking-test failure thus ranks above every run that misses
 the speed or falls, and below every gait that passes.
 """
@@ -133,10 +137,29 @@ def cost_at_speed(window: SpeedWindow | None, target_speed_m_per_s: float, body_
                        duration)
 
 
-def with_walking_test(verdict: CostAtSpeed, passed: int, of: int,
+GRADED_CREDIT = 0.9  # the most a failed condition earns under walking_test_grade (a pass earns 1)
+
+
+def condition_credit(condition, reference, is_reference: bool) -> float:
+    """A walking-test condition's part (0–1): 1 if it holds (`robustness.condition_holds`), else
+    GRADED_CREDIT × how far it got: the reference's time upright past the energy limit over the
+    2 s asked (0 if it fell before), another condition's distance over the reference's (capped at 1)."""
+    from pipeline.robustness import PAST_LIMIT_S, condition_holds
+
+    if condition_holds(condition, reference):
+        return 1.0
+    if is_reference:
+        reached = condition.upright_after_limit_s / PAST_LIMIT_S if condition.reached_energy_limit else 0.0
+        return GRADED_CREDIT * min(1.0, max(0.0, reached))
+    far = condition.distance_m / reference.distance_m if reference.distance_m > 0 else 0.0
+    return GRADED_CREDIT * min(1.0, max(0.0, far))
+
+
+def with_walking_test(verdict: CostAtSpeed, passed: float, of: int,
                       weight: float = WALKING_TEST_WEIGHT) -> CostAtSpeed:
     """``verdict`` with the walking test's outcome folded in (module docstring): ``passed`` of
-    ``of`` conditions held (the reference's watch past the limit counts as one)."""
+    ``of`` conditions held (the reference's watch past the limit counts as one; a sum of
+    `condition_credit` parts under ``walking_test_grade``)."""
     if not 0 <= passed <= of or of < 1:
         raise ValueError(f"expected 0 <= passed <= of and of >= 1, found passed={passed!r}, of={of!r}")
     if not verdict.feasible:
@@ -187,14 +210,16 @@ def speed_at_froude(froude_number: float, leg_length_m: float, gravity_m_per_s2:
 def make_cost_at_speed_fitness(morphology_dir: str, target_speed_m_per_s: float, settings: dict | None = None,
                                window_start_s: float = DEFAULT_WINDOW_START_S,
                                speed_tolerance: float = DEFAULT_SPEED_TOLERANCE, walking_test: bool = False,
-                               start_up_grade: bool = False):
+                               start_up_grade: bool = False, walking_test_grade: bool = False):
     """Factory for ``python -m pipeline evolve --factory pipeline.cost_at_speed:make_cost_at_speed_fitness``
     (``factory_kwargs``: ``target_speed_m_per_s``, optionally ``window_start_s``, ``speed_tolerance``,
     ``walking_test``, ``start_up_grade``): builds the model(s) once, returns ``(genome, controller=None) -> CostAtSpeed``
     (``controller``: a `ControllerSettings` for the run, as a servo encoding decodes it, in place of
     ``settings``' own). ``walking_test``: the module docstring's walking test inside the objective.
     ``start_up_grade``: runs that end before the window rank by how long they stood (off by
-    default: the objective of the settings files written before it, which record no such key)."""
+    default: the objective of the settings files written before it, which record no such key).
+    ``walking_test_grade``: every walking-test condition run, a failed one credited by how far it got
+    (`condition_credit`; off by default, as ``start_up_grade``)."""
     from pipeline.morphology import load_morphology
     from pipeline.robustness import conditions
     from pipeline.simulate import SimulationSettings, Simulator
@@ -216,17 +241,26 @@ def make_cost_at_speed_fitness(morphology_dir: str, target_speed_m_per_s: float,
         if not walking_test:
             return verdict
         return with_walking_test(verdict, *_walking_test_passed(simulators, label, evaluation, genome, controller,
-                                                               run_rest=verdict.feasible))
+                                                               run_rest=verdict.feasible,
+                                                               graded=walking_test_grade))
 
     return fitness
 
 
-def _walking_test_passed(simulators, label, evaluation, genome, controller, run_rest: bool) -> tuple[int, int]:
+def _walking_test_passed(simulators, label, evaluation, genome, controller, run_rest: bool,
+                         graded: bool = False) -> tuple[float, int]:
     """(conditions passed, conditions) of the walking test, cheapest first, stopping at the first
-    failure; only the reference's own watch past the limit unless ``run_rest``."""
+    failure; only the reference's own watch past the limit unless ``run_rest``. ``graded``: every
+    condition run and the sum of their `condition_credit` parts returned instead."""
     from pipeline.robustness import condition_holds, condition_outcome
 
     reference = condition_outcome(label, simulators[0][1], evaluation)
+    if graded:
+        credit = condition_credit(reference, reference, is_reference=True)
+        for other_label, simulator in simulators[1:] if run_rest else ():
+            outcome = condition_outcome(other_label, simulator, simulator.run(genome, controller=controller))
+            credit += condition_credit(outcome, reference, is_reference=False)
+        return credit, len(simulators)
     passed = 0
     if condition_holds(reference, reference):
         passed = 1

@@ -129,6 +129,26 @@ def test_walking_test_ranks_between_the_speed_and_a_pass():
         cas.with_walking_test(on_speed, 5, 4)
 
 
+def test_graded_walking_test_credits_a_failed_condition_by_how_far_it_got():
+    from pipeline.gait import RobustnessCondition
+
+    def run(distance, upright, reached=True, label="search step"):
+        return RobustnessCondition(label, 0.002, 1.0, distance, upright, reached)
+
+    reference = run(20.0, 2.5)
+    assert cas.condition_credit(reference, reference, is_reference=True) == 1.0
+    assert cas.condition_credit(run(20.0, 1.0), run(20.0, 1.0), is_reference=True) == pytest.approx(0.9 * 0.5)
+    assert cas.condition_credit(run(8.0, 0.0, reached=False), run(8.0, 0.0, reached=False), True) == 0.0
+    # another condition that fell at 5 m of the reference's 20 m: 0.9 x 5 / 20; one within 10 %: a pass
+    assert cas.condition_credit(run(5.0, 0.0, False, "mass x1.05"), reference, False) == pytest.approx(0.225)
+    assert cas.condition_credit(run(19.0, 2.5, True, "mass x0.95"), reference, False) == 1.0
+    on_speed = cas.cost_at_speed(synthetic_window(speed=1.0, power=300.0), 1.0, MASS, True)
+    nearer = cas.with_walking_test(on_speed, 1.0 + 0.9 + 0.9 * 0.9 + 0.225, 4)
+    further = cas.with_walking_test(on_speed, 1.0 + 0.225 * 3, 4)
+    assert not nearer.feasible and nearer.violation == pytest.approx(0.5 * (4 - 2.935) / 4)
+    assert nearer.distance_m > further.distance_m > cas.with_walking_test(on_speed, 1, 4).distance_m
+
+
 def test_walking_test_inside_the_objective_runs_the_four_conditions():
     from pipeline.controller import load_genome
     from pipeline.robustness import walking_test
@@ -146,6 +166,9 @@ def test_walking_test_inside_the_objective_runs_the_four_conditions():
     assert scored.cost_J_per_kg_m == pytest.approx(plain.cost_J_per_kg_m)  # the watch past the limit changes nothing
     fallen = fitness(genome * 0.0)  # no controller: it falls at the reference
     assert not fallen.feasible and fallen.walking_test_passed == 0 and fallen.violation > 1.5
+    graded = cas.make_cost_at_speed_fitness(str(HUMAN), plain.speed_m_per_s, settings, walking_test=True,
+                                            walking_test_grade=True)
+    assert graded(genome) == scored  # a gait that passes every condition scores the same graded
 
 
 def test_with_the_start_up_grade_a_fall_before_the_window_scores_by_the_time_it_stood():
