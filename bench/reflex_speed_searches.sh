@@ -10,7 +10,8 @@
 #   bash bench/reflex_speed_searches.sh [GENERATIONS] [WORKERS]
 # MORPHOLOGY (default morphologies/human), OUT (default results/search/reflex_speeds) and SPEEDS
 # (default "1.2 1.0 0.8 0.6 / 1.4 1.6": the chains down and up from 1.3; SPEEDS= runs 1.3 only)
-# override.
+# override; CONFIG (default config/search/human_reflex_cost_at_speed.yaml) is the speed searches' config,
+# START a 1.3 m/s gait to chain from instead of the stage-1 walk and its 1.3 m/s search.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 generations=${1:-60}
@@ -19,18 +20,21 @@ morphology=${MORPHOLOGY:-morphologies/human}
 root=${OUT:-results/search/reflex_speeds}
 mkdir -p "$root"
 walk=$root/walk
-.venv/bin/python -m pipeline evolve "$morphology" --config config/search/human_reflex_walk.yaml \
-    --genome morphologies/human/genomes/reflex_gh2010.json --seed 1 --generations 60 --workers "$workers" \
-    --out "$walk" --quiet
+config_file=${CONFIG:-config/search/human_reflex_cost_at_speed.yaml}
+if [ -z "${START:-}" ]; then
+    .venv/bin/python -m pipeline evolve "$morphology" --config config/search/human_reflex_walk.yaml \
+        --genome morphologies/human/genomes/reflex_gh2010.json --seed 1 --generations 60 --workers "$workers" \
+        --out "$walk" --quiet
+fi
 search() {  # search SPEED FROM.json
     local speed=$1 from=$2 out=$root/speed_$1
     local config=$root/speed_$1.yaml
-    sed "s/target_speed_m_per_s: 1.3/target_speed_m_per_s: $speed/" config/search/human_reflex_cost_at_speed.yaml > "$config"
+    sed "s/target_speed_m_per_s: 1.3/target_speed_m_per_s: $speed/" "$config_file" > "$config"
     .venv/bin/python -m pipeline evolve "$morphology" --config "$config" --genome "$from" \
         --seed "$(echo "$speed" | tr -d .)" --generations "$generations" --workers "$workers" --out "$out" --quiet >&2
     echo "$out/best.json"
 }
-start=$(search 1.3 "$walk/best.json")
+if [ -n "${START:-}" ]; then start=$START; else start=$(search 1.3 "$walk/best.json"); fi
 speeds=${SPEEDS-1.2 1.0 0.8 0.6 / 1.4 1.6}
 prev=$start
 for v in $speeds; do
