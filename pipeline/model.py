@@ -151,6 +151,7 @@ def body_arrays(morphology: Morphology, settings: ModelSettings = ModelSettings(
         t0.append(morphology.max_tension_N(m, settings.muscle_length_convention))
         vmax.append(morphology.vmax_m_per_s(m, settings.muscle_length_convention))
     contacts = list(morphology.contacts)
+    ranges = np.array([model_joint(j, morphology, settings).angle_range_rad for j in joints_in_order])
     return BodyArrays(
         segment_names=names,
         joint_names=[j.name for j in joints_in_order],
@@ -165,8 +166,8 @@ def body_arrays(morphology: Morphology, settings: ModelSettings = ModelSettings(
         contact_seg=np.array([index[c.segment] for c in contacts], dtype=np.int64),
         contact_local=np.array([_model_point(c.position_m) for c in contacts], dtype=float),
         joint_coord=np.array([seg_coord[index[j.child]] for j in joints_in_order], dtype=np.int64),
-        joint_lower=np.array([model_joint(j, morphology, settings).angle_range_rad[0] for j in joints_in_order]),
-        joint_upper=np.array([model_joint(j, morphology, settings).angle_range_rad[1] for j in joints_in_order]),
+        joint_lower=ranges[:, 0].copy(),
+        joint_upper=ranges[:, 1].copy(),
         joint_flexion_sign=np.array([j.flexion_sign for j in joints_in_order]),
         joint_kind=[j.kind for j in joints_in_order],
         k_force_velocity=morphology.force_velocity_k,

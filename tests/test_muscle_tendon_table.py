@@ -4,11 +4,11 @@ model, and every malformed copy is rejected at its file, row and column."""
 from __future__ import annotations
 
 import math
-import shutil
 from pathlib import Path
 
 import pytest
 
+from morphology_edits import copy_human, drop_rows, only_problem, replace_in, where
 from pipeline.body_check import mtu_standing_table
 from pipeline.morphology import MorphologyError, load_morphology, mtu_length_m, mtu_moment_arms_m
 
@@ -18,42 +18,10 @@ UNITS, SPANS = "muscle_tendon_units.csv", "muscle_tendon_spans.csv"
 GROUPS = ("hip_flexor", "gluteus", "hamstrings", "vasti", "gastrocnemius", "soleus", "tibialis_anterior")
 
 
-def copy_human(tmp_path: Path) -> Path:
-    folder = tmp_path / "broken"
-    shutil.copytree(HUMAN, folder)
-    return folder
-
-
-def replace_in(folder: Path, filename: str, old: str, new: str) -> None:
-    path = folder / filename
-    text = path.read_text(encoding="utf-8")
-    assert old in text, f"{old!r} not in {filename}"
-    path.write_text(text.replace(old, new, 1), encoding="utf-8")
-
-
 def row_of(folder: Path, filename: str, start: str) -> int:
     """The row (header = 1) of the first line starting with ``start``."""
     lines = (folder / filename).read_text(encoding="utf-8").splitlines()
     return next(i for i, line in enumerate(lines, 1) if line.startswith(start))
-
-
-def drop_rows(folder: Path, filename: str, first_cell: str) -> None:
-    path = folder / filename
-    lines = path.read_text(encoding="utf-8").splitlines(keepends=True)
-    kept = [line for line in lines if line.split(",", 1)[0] != first_cell]
-    assert len(kept) < len(lines)
-    path.write_text("".join(kept), encoding="utf-8")
-
-
-def only_problem(folder: Path) -> str:
-    with pytest.raises(MorphologyError) as info:
-        load_morphology(folder)
-    assert len(info.value.problems) == 1, "\n".join(info.value.problems)
-    return info.value.problems[0]
-
-
-def where(folder: Path, filename: str, row: int, column: str) -> str:
-    return f"{folder / filename}:{row}:{column}: "
 
 
 @pytest.fixture(scope="module")
