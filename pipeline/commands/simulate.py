@@ -29,10 +29,11 @@ def warn_if_other_body(genome_path, morphology_dir) -> None:
     (its recorded morphology_sha256): it may then not walk as its search scored it."""
     import sys
 
+    from pipeline.errors import UserError
     from pipeline.human_speeds import body_note, search_record
     try:
         note = body_note(search_record(genome_path), morphology_dir)
-    except Exception:  # an unreadable file is reported by the replay itself
+    except (UserError, OSError):  # an unreadable file is reported by the replay itself
         return
     if note:
         print(f"warning: {genome_path}: {note}", file=sys.stderr)
