@@ -280,9 +280,16 @@ def equilibrium_fibre_length(l_mtu, activation, f_max, l_opt, l_slack, cos_penna
 
 
 @njit(cache=True, fastmath=False)
-def activation_step(activation, excitation, dt):
-    """Activation after dt (s): exact solution of dA/dt = (u − A)/τ, u clipped to [0.01, 1]."""
-    u = min(max(excitation, MIN_ACTIVATION), 1.0)
+def clipped_excitation(excitation, minimum_activation):
+    """The excitation a unit follows: clipped to [minimum_activation, 1]."""
+    return min(max(excitation, minimum_activation), 1.0)
+
+
+@njit(cache=True, fastmath=False)
+def activation_step(activation, excitation, dt, minimum_activation):
+    """Activation after dt (s): exact solution of dA/dt = (u − A)/τ, u the excitation clipped to
+    [minimum_activation, 1] (`clipped_excitation`)."""
+    u = clipped_excitation(excitation, minimum_activation)
     return u + (activation - u) * math.exp(-dt / ACTIVATION_TIME_CONSTANT_S)
 
 

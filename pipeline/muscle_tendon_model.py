@@ -31,8 +31,9 @@ from numba import njit
 
 from pipeline import muscle_tendon as mt
 
-# header: number of units, number of spans, energetics model (0 Minetti-Alexander, 1 Umberger)
-H_UNITS, H_SPANS, H_ENERGETICS = range(3)
+# header: number of units, number of spans, energetics model (0 Minetti-Alexander, 1 Umberger),
+# the lowest excitation and activation of every unit
+H_UNITS, H_SPANS, H_ENERGETICS, H_MIN_ACTIVATION = range(4)
 HEADER = 4
 # per unit, static
 (U_FMAX, U_LOPT, U_LSLACK, U_COSPEN, U_VMAX, U_LREF, U_MASS, U_FAST, U_SIDE, U_GROUP) = range(10)
@@ -59,15 +60,18 @@ def block_length(n_units: int, n_spans: int) -> int:
     return HEADER + n_units * (UNIT_FIELDS + STATE_FIELDS + SAVED_FIELDS) + n_spans * SPAN_FIELDS + GLOBAL_FIELDS
 
 
-def pack_block(morphology, joint_coord: dict, joint_flexion_sign: dict, energetics: str) -> np.ndarray:
+def pack_block(morphology, joint_coord: dict, joint_flexion_sign: dict, energetics: str,
+               minimum_activation: float = mt.MIN_ACTIVATION) -> np.ndarray:
     """The MTU block of ``morphology.muscle_tendon_units``: ``joint_coord`` / ``joint_flexion_sign``
-    map a joint name to its coordinate index and flexion sign (+1: flexion turns it positive)."""
+    map a joint name to its coordinate index and flexion sign (+1: flexion turns it positive);
+    ``minimum_activation`` the lowest excitation and activation of every unit."""
     units = list(morphology.muscle_tendon_units)
     spans = [(i, s) for i, u in enumerate(units) for s in u.spans]
     block = np.zeros(block_length(len(units), len(spans)))
     block[H_UNITS] = len(units)
     block[H_SPANS] = len(spans)
     block[H_ENERGETICS] = 1.0 if energetics == "umberger2003" else 0.0
+    block[H_MIN_ACTIVATION] = minimum_activation
     for i, u in enumerate(units):
         row = block[HEADER + i * UNIT_FIELDS:HEADER + (i + 1) * UNIT_FIELDS]
         row[U_FMAX] = u.max_isometric_force_N
@@ -105,6 +109,11 @@ def _offsets(block):
     saved = state + n * STATE_FIELDS
     glob = saved + n * SAVED_FIELDS
     return n, ns, units, spans, state, saved, glob
+
+
+def minimum_activation(block) -> float:
+    """The lowest excitation and activation of the block's units."""
+    return float(block[H_MIN_ACTIVATION])
 
 
 @njit(cache=True)
@@ -251,6 +260,7 @@ def advance_units(block, q, qt, excitation, dt):
     velocities = np.empty(n)
     mtu_lengths(block, q, qt, lengths, velocities)
     umberger = block[H_ENERGETICS] == 1.0
+    a_min = block[H_MIN_ACTIVATION]
     total = 0.0
     other = 0.0
     e_am = 0.0
@@ -259,19 +269,20 @@ def advance_units(block, q, qt, excitation, dt):
     for i in range(n):
         u = units + i * UNIT_FIELDS
         x = state + i * STATE_FIELDS
-        a = mt.activation_step(block[x + X_ACT], excitation[i], dt)
+        e = mt.clipped_excitation(excitation[i], a_min)
+        a = mt.activation_step(block[x + X_ACT], e, dt, a_min)
         lopt = block[u + U_LOPT]
         fmax = block[u + U_FMAX]
         vmax = block[u + U_VMAX]
         lce, v, f_tendon, f_active = mt.fibre_step(block[x + X_LCE], lengths[i] + velocities[i] * dt, a, dt, fmax,
                                                    lopt, block[u + U_LSLACK], block[u + U_COSPEN], vmax)
-        p_u, am, sh, wk = mt.umberger_fibre_power(excitation[i], a, lce / lopt, v, f_active, block[u + U_MASS],
+        p_u, am, sh, wk = mt.umberger_fibre_power(e, a, lce / lopt, v, f_active, block[u + U_MASS],
                                                   block[u + U_FAST], vmax, lopt)
         p_ma = mt.minetti_alexander_fibre_power(a, v, fmax, vmax * lopt)
         chosen = p_u if umberger else p_ma
         block[x + X_LCE] = lce
         block[x + X_ACT] = a
-        block[x + X_EXC] = excitation[i]
+        block[x + X_EXC] = e
         block[x + X_FORCE] = f_tendon
         block[x + X_VCE] = v
         block[x + X_FACT] = f_active

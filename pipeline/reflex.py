@@ -26,7 +26,8 @@ speeds in √(g L) — and packs them into the compiled law's gain array (`GAINS
 - `StartState`: the run's initial pose and forward speed (GH start walking from 1.3 m/s).
 
 Sensors are pushed every step into one ring buffer (`SENSORS` per leg), read back delayed;
-the state machine reads them undelayed. Excitations are clipped to [0.01, 1].
+the state machine reads them undelayed. Excitations are clipped to [0, 1]; the muscle model
+raises them to its minimum activation (`ModelSettings.minimum_activation`, GH's 0.01 by default).
 """
 from __future__ import annotations
 
@@ -376,7 +377,8 @@ def _swing_laws(d, lean_takeoff, gains, out):
 @njit(cache=True)
 def reflex_excitations(rstate, buffer, sensors, gains, unit_group, unit_side, excitation):
     """Push ``sensors`` (2, SENSORS), update the phases, and write every unit's excitation
-    (clipped to [0.01, 1]) from the delayed sensors."""
+    (clipped to [0, 1]; the muscle model raises it to its minimum activation) from the delayed
+    sensors."""
     slots = int(rstate[R_SLOTS])
     slot = (int(rstate[R_SLOT]) + 1) % slots
     rstate[R_SLOT] = slot
@@ -397,4 +399,4 @@ def reflex_excitations(rstate, buffer, sensors, gains, unit_group, unit_side, ex
             _swing_laws(delayed, rstate[R_LEAN_TO + leg], gains, per_group[leg])
     for i in range(unit_group.shape[0]):
         u = per_group[unit_side[i], unit_group[i]]
-        excitation[i] = 0.01 if u < 0.01 else (1.0 if u > 1.0 else u)
+        excitation[i] = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)

@@ -6,7 +6,6 @@ import numpy as np
 
 from pipeline import muscle_tendon_model as mtm
 from pipeline import reflex
-from pipeline.muscle_tendon import MIN_ACTIVATION
 from pipeline.neuromuscular import CONSTANTS, C_KNEE_COORD, C_KNEE_SIGN, C_LEG, C_WEIGHT, neuromuscular_step
 from pipeline.reflex import BodyUnits
 
@@ -60,7 +59,7 @@ class ReflexRun:
         system = self.model.mbs.systemData
         system.SetODE2Coordinates(list(q), configuration=ConfigurationType.Initial)
         system.SetODE2Coordinates_t(list(qt), configuration=ConfigurationType.Initial)
-        mtm.initialise_fibres(self.model.mtu, q, MIN_ACTIVATION)
+        mtm.initialise_fibres(self.model.mtu, q, mtm.minimum_activation(self.model.mtu))
 
     def step(self, t_start: float, t_end: float, q, qt) -> None:
         neuromuscular_step(float(t_start), float(t_end), q, qt, self.model.ints, self.model.floats, self.model.tail,

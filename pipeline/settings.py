@@ -121,7 +121,8 @@ def settings_dict(settings) -> dict:
 # the dataclasses
 
 
-_ENERGETICS_FIELDS = ("energetics", "fibre_length_fraction", "fast_twitch_fraction", "muscle_model")
+_ENERGETICS_FIELDS = ("energetics", "fibre_length_fraction", "fast_twitch_fraction", "muscle_model",
+                      "minimum_activation")
 
 
 @dataclass(frozen=True)
@@ -163,6 +164,10 @@ class ModelSettings:
     # muscles; pipeline.muscle_tendon_model), driven by reflexes (ControllerSettings.kind "reflex"),
     # their energetics on the contractile element
     muscle_model: str = "rigid_2003"
+    # "muscle_tendon" only: the lowest excitation and activation of every unit. GH's 0.01 is the
+    # default; Umberger's activation–maintenance heat grows as A^0.6, so a floor costs heat even
+    # where a muscle is silent (docs/muscle_tendon.md, "The activation floor")
+    minimum_activation: float = 0.01
 
     def __post_init__(self):
         p: list[str] = []
@@ -178,6 +183,8 @@ class ModelSettings:
                "fibre_length_fraction", "a number in (0, 1]", self.fibre_length_fraction)
         _check(p, _is_number(self.fast_twitch_fraction) and 0 <= self.fast_twitch_fraction <= 1,
                "fast_twitch_fraction", "a number in [0, 1]", self.fast_twitch_fraction)
+        _check(p, _is_number(self.minimum_activation) and 0 < self.minimum_activation < 1,
+               "minimum_activation", "a number in (0, 1)", self.minimum_activation)
         if p:
             raise SettingsError(p)
 

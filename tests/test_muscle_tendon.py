@@ -235,7 +235,7 @@ def test_rising_activation_shortens_the_fibre_and_raises_force_to_the_isometric_
     f_full = F_MAX * (strain_full / 0.04) ** 2                 # the a = 1 isometric force
     lengths, forces, speeds = [l_ce], [], []
     for _ in range(1500):                                    # 1.5 s with full excitation
-        a = mt.activation_step(a, 1.0, dt)
+        a = mt.activation_step(a, 1.0, dt, mt.MIN_ACTIVATION)
         l_ce, v, f_t, _ = mt.fibre_step(l_ce, l_mtu, a, dt, F_MAX, L_OPT, L_SLACK, 1.0, VMAX)
         lengths.append(l_ce)
         forces.append(f_t)
@@ -301,16 +301,19 @@ def test_quick_release_makes_the_fibre_shorten_and_do_positive_work_into_the_ten
 
 
 def test_activation_step_is_the_exact_first_order_response():
+    a_min = mt.MIN_ACTIVATION
     # from 0.01 to u = 1 over one time constant: 1 − 0.99 e⁻¹ = 0.6358000
-    assert mt.activation_step(0.01, 1.0, 0.01) == pytest.approx(1.0 - 0.99 * math.exp(-1.0),
-                                                                rel=1e-12)
-    assert mt.activation_step(0.01, 1.0, 0.01) == pytest.approx(0.6358, abs=1e-4)
+    assert mt.activation_step(0.01, 1.0, 0.01, a_min) == pytest.approx(1.0 - 0.99 * math.exp(-1.0), rel=1e-12)
+    assert mt.activation_step(0.01, 1.0, 0.01, a_min) == pytest.approx(0.6358, abs=1e-4)
     # two half steps equal one whole step (the update is exact, not a discretisation)
-    half = mt.activation_step(mt.activation_step(0.3, 0.8, 0.004), 0.8, 0.004)
-    assert half == pytest.approx(mt.activation_step(0.3, 0.8, 0.008), rel=1e-12)
-    # excitation is clipped to [0.01, 1]
-    assert mt.activation_step(0.01, 0.0, 0.05) == pytest.approx(0.01, rel=1e-12)
-    assert mt.activation_step(0.5, 3.0, 0.01) == pytest.approx(mt.activation_step(0.5, 1.0, 0.01))
+    half = mt.activation_step(mt.activation_step(0.3, 0.8, 0.004, a_min), 0.8, 0.004, a_min)
+    assert half == pytest.approx(mt.activation_step(0.3, 0.8, 0.008, a_min), rel=1e-12)
+    # excitation is clipped to [minimum activation, 1]
+    assert mt.activation_step(0.01, 0.0, 0.05, a_min) == pytest.approx(0.01, rel=1e-12)
+    assert mt.activation_step(0.5, 3.0, 0.01, a_min) == pytest.approx(mt.activation_step(0.5, 1.0, 0.01, a_min))
+    # a lower floor lets a silent muscle relax further: 0.01 → 0.001 after 5 τ
+    relaxed = mt.activation_step(0.01, 0.0, 0.05, 0.001)
+    assert relaxed == pytest.approx(0.001 + 0.009 * math.exp(-5.0), rel=1e-12)
 
 
 def test_soleus_muscle_mass_from_specific_tension_and_density():
@@ -393,7 +396,7 @@ def test_minetti_alexander_fibre_power_equals_muscle_metabolic_power():
 def test_kernels_are_callable_from_compiled_code():
     @njit
     def one_step(l_ce, l_mtu, a, u, dt):
-        a = mt.activation_step(a, u, dt)
+        a = mt.activation_step(a, u, dt, mt.MIN_ACTIVATION)
         l_new, v, f_t, f_a = mt.fibre_step(l_ce, l_mtu, a, dt, 4000.0, 0.04, 0.26, 1.0, 6.0)
         p = mt.umberger_fibre_power(u, a, l_new / 0.04, v, f_a, mt.muscle_mass_kg(4000.0, 0.04),
                                     0.5, 6.0, 0.04)[0]

@@ -405,6 +405,44 @@ def test_held_pose_with_constant_excitation_settles_at_the_static_fibre_equilibr
     assert mtm.global_view(model.mtu)[mtm.G_E_TOTAL] == pytest.approx(energy, rel=1e-12)
 
 
+@pytest.mark.parametrize("floor", [0.01, 0.001])
+def test_silent_units_relax_to_the_minimum_activation_and_pay_umberger_heat_there(human, floor):
+    """With zero excitation every unit's activation falls to ModelSettings.minimum_activation
+    (GH's 0.01 by default), and its activation–maintenance heat there is Umberger's
+    1.5 (128 f_FT + 25) A^0.6 W/kg times its mass F_max / 0.25 MPa × 1059.7 kg/m³ × l_opt (written
+    out here), at least the 1 W/kg floor: the floor's cost the searched gaits pay while a muscle is
+    silent."""
+    model = BodyModel(human, ModelSettings(muscle_model="muscle_tendon", energetics="umberger2003",
+                                           minimum_activation=floor))
+    assert mtm.minimum_activation(model.mtu) == floor
+    q = model.standing_q.copy()
+    units = model.morphology.muscle_tendon_units
+    mtm.initialise_fibres(model.mtu, q, 0.2)
+    dt = 0.002
+    for k in range(200):  # 0.4 s = 40 τ
+        mtm.begin_step(model.mtu, k * dt, (k + 1) * dt)
+        mtm.advance_units(model.mtu, q, np.zeros(model.ncoord), np.zeros(len(units)), dt)
+    state = mtm.state_view(model.mtu)
+    np.testing.assert_allclose(state[:, mtm.X_ACT], floor, rtol=1e-9)
+    np.testing.assert_allclose(state[:, mtm.X_EXC], floor, rtol=0)
+    heat = 0.0
+    for i, unit in enumerate(units):
+        mass = unit.max_isometric_force_N / 0.25e6 * 1059.7 * unit.optimal_fibre_length_m
+        rate = 1.5 * (128.0 * unit.fast_twitch_fraction + 25.0) * floor ** 0.6
+        x = state[i, mtm.X_LCE] / unit.optimal_fibre_length_m
+        if x > 1.0:  # lengthened: Umberger scales the rate by 0.4 + 0.6 f_l
+            rate *= 0.4 + 0.6 * math.exp(C_FL * abs((x - 1.0) / W) ** 3)
+        heat += mass * max(rate, 1.0)
+    assert mtm.global_view(model.mtu)[mtm.G_P_MAINTENANCE] == pytest.approx(heat, rel=1e-6)
+
+
+def test_minimum_activation_is_checked_and_kept_out_of_default_settings_identity():
+    with pytest.raises(Exception, match="minimum_activation"):
+        ModelSettings(minimum_activation=0.0)
+    assert "minimum_activation" not in ModelSettings().as_dict()
+    assert ModelSettings(minimum_activation=0.001).as_dict()["minimum_activation"] == 0.001
+
+
 # ---------------------------------------------------------------------------------------
 # the 2003 rigid model
 

@@ -397,8 +397,8 @@ def test_excitations_are_clipped_to_pre_activation_and_one():
     reflex.reflex_excitations(r, buffer, s, gains, unit_group, unit_side, excitation)
     for leg in range(2):
         assert excitation[_unit(SOL, leg)] == 1.0
-        assert excitation[_unit(TA, leg)] == 0.01
-    assert np.all((excitation >= 0.01) & (excitation <= 1.0))
+        assert excitation[_unit(TA, leg)] == 0.0  # the muscle model raises it to its floor
+    assert np.all((excitation >= 0.0) & (excitation <= 1.0))
     # in range values pass unchanged: S_GAS = 0.01 + 1.1 × 0.4
     assert excitation[_unit(GAS, 0)] == pytest.approx(0.45, abs=1e-14)
 

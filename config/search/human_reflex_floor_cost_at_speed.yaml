@@ -1,0 +1,24 @@
+# Issue 22 with the muscle-tendon units' activation floor at 0.001 (model.minimum_activation; GH's 0.01 is the
+# default): a silent muscle's Umberger heat is (0.001)^0.6 = 1.6 % of its full activation-maintenance rate
+# instead of 6.3 %; the reflexes' own pre-stimulation base.s0 stays searchable (GH 0.01).
+# Issue 22: the muscle-tendon and reflex human at a prescribed speed: the least muscle-only
+# cost per metre (Umberger et al. 2003 on the fibres, as Uchida et al. 2016 state it) at a target
+# mean speed (pipeline.cost_at_speed, feasibility first: the window's mean speed within 5 %
+# of the target, the energy limit reached and the walking test passed inside the objective),
+# CMA-ES over every reflex component's parameters (pipeline.reflex, body units), on the speed
+# grid's budget (88.18 J/kg: 6000 J). Give --genome (the start), --seed, --generations, --out;
+# the target speed is factory_kwargs.target_speed_m_per_s.
+encoding: reflex
+optimiser: cmaes
+population: 16
+cmaes: {sigma0: 0.04}
+factory: pipeline.cost_at_speed:make_cost_at_speed_fitness
+factory_kwargs: {target_speed_m_per_s: 1.3, window_start_s: 3.0, speed_tolerance: 0.05, walking_test: true,
+                 start_up_grade: true}
+simulation:
+  step_s: 0.002
+  energy_limit_J_per_kg: 88.18
+  time_limit_s: 60.0
+  time_limit_sqrt_L_over_g: 201
+  model: {muscle_model: muscle_tendon, energetics: umberger2003, minimum_activation: 0.001}
+  controller: {kind: reflex}
