@@ -402,6 +402,36 @@ def cost_split(traj: pd.DataFrame | str | Path, body_mass_kg: float | None = Non
     return out
 
 
+def cost_by_muscle(traj: pd.DataFrame | str | Path, body_mass_kg: float | None = None,
+                   start_s: float = STEADY_START_S) -> dict[str, dict]:
+    """Each muscle–tendon group's share of the driving model's cost over ``start_s`` → the end,
+    both legs summed: ``{group: {"cost_J_per_kg_m", "mean_activation", "peak_activation"}}``
+    from the trajectory's ``<side>_<group>_power_W`` and ``_activation`` columns (trapezoid
+    rule over the window; activations averaged over both legs, time-weighted). Empty for a run
+    without muscle–tendon units. The groups' costs add up to the window's total."""
+    traj, mass = _run(traj, body_mass_kg)
+    units = [c[:-len("_power_W")] for c in traj.columns
+             if c.endswith("_power_W") and c != "metabolic_power_W" and f"{c[:-len('_power_W')]}_activation" in traj]
+    t = traj["time_s"].to_numpy(float)
+    keep = t >= start_s
+    if not units or keep.sum() < 2:
+        return {}
+    t = t[keep]
+    x_column = "hip_x_m" if "hip_x_m" in traj.columns else "hat_x_m"
+    distance = float(traj[x_column].to_numpy(float)[keep][-1] - traj[x_column].to_numpy(float)[keep][0])
+    duration = t[-1] - t[0]
+    out: dict[str, dict] = {}
+    for unit in units:
+        side, _, group = unit.partition("_")
+        power = traj[f"{unit}_power_W"].to_numpy(float)[keep]
+        activation = traj[f"{unit}_activation"].to_numpy(float)[keep]
+        row = out.setdefault(group, {"cost_J_per_kg_m": 0.0, "mean_activation": 0.0, "peak_activation": 0.0})
+        row["cost_J_per_kg_m"] += float(np.trapezoid(power, t)) / (mass * distance)
+        row["mean_activation"] += float(np.trapezoid(activation, t)) / duration / 2.0
+        row["peak_activation"] = max(row["peak_activation"], float(activation.max()))
+    return dict(sorted(out.items(), key=lambda item: -item[1]["cost_J_per_kg_m"]))
+
+
 def _model_names(energetics: str | None) -> tuple[str, str]:
     """(driving model, other model) for labels."""
     if energetics == "umberger2003":
@@ -561,6 +591,7 @@ def write_gait_figures(run_dir: str | Path, out_dir: str | Path | None = None,
     data = {"run": str(run_dir), "start_s": start_s, "body_mass_kg": mass,
             "landmarks": {side: stance_landmarks(traj, mass, side, start_s).to_dict() for side in SIDES},
             "cost_split_J_per_kg_m": cost_split(traj, mass, start_s),
+            "cost_by_muscle": cost_by_muscle(traj, mass, start_s),
             "figures": {k: [str(p) for p in v] for k, v in paths.items()}}
     atomic_write_json(out / "gait_figures.json", data)
     return data

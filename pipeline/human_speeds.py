@@ -619,9 +619,24 @@ def _shown_path(path) -> str:
         return str(path)
 
 
+def by_muscle_lines(by_muscle: Mapping[str, Mapping[str, float]]) -> list[str]:
+    """The 1.3 m/s gait's cost by muscle group (`gait_figures.cost_by_muscle`) as markdown."""
+    if not by_muscle:
+        return []
+    total = sum(r["cost_J_per_kg_m"] for r in by_muscle.values())
+    lines = ["", f"## Where the {speed_text(WALK_SPEED_M_PER_S)} m/s gait's energy goes", "",
+             f"{COST_BASIS}, {WINDOW_START_S:g} s to the end, both legs summed: {total:.2f} J/kg/m.", "",
+             "| muscle group | cost (J/kg/m) | share | mean activation | peak activation |", "|---|---|---|---|---|"]
+    lines += [f"| {group.replace('_', ' ')} | {r['cost_J_per_kg_m']:.2f} | {r['cost_J_per_kg_m'] / total:.0%} | "
+              f"{r['mean_activation']:.3f} | {r['peak_activation']:.2f} |" for group, r in by_muscle.items()]
+    return lines
+
+
 def markdown(rows: Sequence[SpeedRow], checks: Sequence[Check], missing: Sequence[float],
-             relation: metabolism.NetCostRelation, figures: Sequence[str] = ()) -> str:
-    """``human_speeds.md``: what was judged, the table and the verdict list."""
+             relation: metabolism.NetCostRelation, figures: Sequence[str] = (),
+             by_muscle: Mapping[str, Mapping[str, float]] | None = None) -> str:
+    """``human_speeds.md``: what was judged, the table, the verdict list and, given
+    ``by_muscle``, the 1.3 m/s gait's cost by muscle group."""
     passed = sum(c.passes for c in checks)
     lines = ["# The human at prescribed speeds (issue 22)", "",
              f"Each gait replayed as `python -m pipeline simulate morphologies/human <file> --out R` does. Cost: "
@@ -638,6 +653,7 @@ def markdown(rows: Sequence[SpeedRow], checks: Sequence[Check], missing: Sequenc
     lines += ["", f"## Verdicts: {passed} of {len(checks)} pass", ""]
     lines += [f"- **{'PASS' if c.passes else 'FAIL'}** {c.name}: {c.measured} (threshold: {c.threshold})"
               for c in checks]
+    lines += by_muscle_lines(by_muscle or {})
     if figures:
         lines += ["", "## Figures", ""] + [f"- `{f}`" for f in figures]
     return "\n".join(lines) + "\n"
@@ -698,12 +714,14 @@ def write_outputs(rows: Sequence[SpeedRow], checks: Sequence[Check], missing: Se
     out.mkdir(parents=True, exist_ok=True)
     written = plot_cost_speed(rows, relation, out / "cost_speed")
     walk = _at(rows, WALK_SPEED_M_PER_S)
+    by_muscle = {}
     if walk is not None and walk.window_start_s is not None:
-        figures = gf.write_gait_figures(walk.run_dir, out, WINDOW_START_S)["figures"]
-        written += [Path(p) for paths in figures.values() for p in paths] + [out / "gait_figures.json"]
+        data = gf.write_gait_figures(walk.run_dir, out, WINDOW_START_S)
+        by_muscle = data["cost_by_muscle"]
+        written += [Path(p) for paths in data["figures"].values() for p in paths] + [out / "gait_figures.json"]
     atomic_write_text(out / "human_speeds.csv", rows_csv(rows))
     names = [p.name for p in written if p.suffix == ".png"]
-    atomic_write_text(out / "human_speeds.md", markdown(rows, checks, missing, relation, names))
+    atomic_write_text(out / "human_speeds.md", markdown(rows, checks, missing, relation, names, by_muscle))
     atomic_write_json(out / "human_speeds.json", {
         "cost_basis": COST_BASIS, "net_relation": relation.describe(), "missing_m_per_s": list(missing),
         "rows": [asdict(r) for r in rows], "checks": [asdict(c) for c in checks]})

@@ -174,6 +174,26 @@ def test_cost_split_of_a_rigid_model_run_has_only_the_total():
     assert split["total"] == pytest.approx(190 / (MASS_KG * 1.2))
 
 
+def test_cost_by_muscle_integrates_each_group_over_the_window_both_legs_summed():
+    """Right soleus 100 W and left soleus 60 W with activations 0.2 and 0.4, right vasti 40 W
+    rising to a 0.9 activation peak, from 3 s to 10 s (7 s, 8.4 m): by hand, per kg per metre."""
+    traj = walker()
+    t = traj["time_s"].to_numpy()
+    traj = traj.assign(right_soleus_power_W=100.0, right_soleus_activation=0.2,
+                       left_soleus_power_W=60.0, left_soleus_activation=0.4,
+                       right_vasti_power_W=40.0, right_vasti_activation=0.9 * t / t[-1],
+                       metabolic_power_W=999.0)  # the run's total power column is not a muscle
+    by = gf.cost_by_muscle(traj, MASS_KG)
+    per = 7.0 / (MASS_KG * 8.4)
+    assert list(by) == ["soleus", "vasti"]  # dearest first
+    assert by["soleus"]["cost_J_per_kg_m"] == pytest.approx(160 * per)
+    assert by["soleus"]["mean_activation"] == pytest.approx(0.3)
+    assert by["soleus"]["peak_activation"] == pytest.approx(0.4)
+    assert by["vasti"]["cost_J_per_kg_m"] == pytest.approx(40 * per)
+    assert by["vasti"]["peak_activation"] == pytest.approx(0.9)
+    assert gf.cost_by_muscle(walker(), MASS_KG) == {}  # no muscle-tendon units
+
+
 def test_plot_cost_split_writes_a_png(tmp_path):
     traj = _with_energy(walker())
     traj.attrs["energetics"] = "umberger2003"
