@@ -11,7 +11,7 @@
 encoding: reflex
 optimiser: cmaes
 population: 16
-cmaes: {sigma0: 0.04}
+cmaes: {sigma0: 0.01}  # 0.04 (the floor-0.01 configs') left most offspring falling at this floor
 factory: pipeline.cost_at_speed:make_cost_at_speed_fitness
 factory_kwargs: {target_speed_m_per_s: 1.3, window_start_s: 3.0, speed_tolerance: 0.05, walking_test: true,
                  start_up_grade: true}
