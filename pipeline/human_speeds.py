@@ -625,7 +625,7 @@ def by_muscle_lines(by_muscle: Mapping[str, Mapping[str, float]]) -> list[str]:
         return []
     total = sum(r["cost_J_per_kg_m"] for r in by_muscle.values())
     lines = ["", f"## Where the {speed_text(WALK_SPEED_M_PER_S)} m/s gait's energy goes", "",
-             f"{COST_BASIS}, {WINDOW_START_S:g} s to the end, both legs summed: {total:.2f} J/kg/m.", "",
+             f"{COST_BASIS}, both legs summed: {total:.2f} J/kg/m.", "",
              "| muscle group | cost (J/kg/m) | share | mean activation | peak activation |", "|---|---|---|---|---|"]
     lines += [f"| {group.replace('_', ' ')} | {r['cost_J_per_kg_m']:.2f} | {r['cost_J_per_kg_m'] / total:.0%} | "
               f"{r['mean_activation']:.3f} | {r['peak_activation']:.2f} |" for group, r in by_muscle.items()]

@@ -285,3 +285,13 @@ def test_a_gait_searched_on_another_body_says_so(tmp_path):
     assert hs.same_body(hs.search_record(path), HUMAN) is False
     assert hs.body_note(hs.search_record(GH2010), HUMAN) == ""  # records no digest
     assert hs.same_body(hs.search_record(GH2010), HUMAN) is None
+
+
+def test_the_cost_by_muscle_table_gives_each_groups_share_of_the_total():
+    lines = hs.by_muscle_lines({"hip_flexor": {"cost_J_per_kg_m": 3.0, "mean_activation": 0.1, "peak_activation": 0.6},
+                                "soleus": {"cost_J_per_kg_m": 1.0, "mean_activation": 0.2, "peak_activation": 1.0}})
+    text = "\n".join(lines)
+    assert "both legs summed: 4.00 J/kg/m" in text
+    assert "| hip flexor | 3.00 | 75% | 0.100 | 0.60 |" in text
+    assert "| soleus | 1.00 | 25% | 0.200 | 1.00 |" in text
+    assert hs.by_muscle_lines({}) == []
