@@ -295,3 +295,24 @@ def test_the_cost_by_muscle_table_gives_each_groups_share_of_the_total():
     assert "| hip flexor | 3.00 | 75% | 0.100 | 0.60 |" in text
     assert "| soleus | 1.00 | 25% | 0.200 | 1.00 |" in text
     assert hs.by_muscle_lines({}) == []
+
+
+def test_a_floor_0001_candidate_replays_with_its_floor_as_its_search_scored_it(tmp_path):
+    """morphologies/human/genomes/floor_0.001/: the gait records minimum_activation 0.001, and the
+    plain `simulate` command replays it to its search's score (within 1 %), passing the walking
+    test in search; at GH's floor (0.01) the same genome is another gait."""
+    gait = HUMAN / "genomes" / "floor_0.001" / "speed_1.2.json"
+    data = json.loads(gait.read_text())
+    assert data["settings"]["simulation"]["model"]["minimum_activation"] == 0.001
+    assert main(["simulate", str(HUMAN), str(gait), "--out", str(tmp_path / "sim")]) == 0
+    row = hs.judge_run(1.2, gait, tmp_path / "sim", RELATION)
+    assert row.walking_test == "passed in search"
+    assert row.replay_matches_search is True
+    assert row.cost_umberger_J_per_kg_m == pytest.approx(row.search_cost_J_per_kg_m, rel=0.01)
+    del data["settings"]["simulation"]["model"]["minimum_activation"]
+    other = tmp_path / "speed_1.2.json"
+    other.write_text(json.dumps(data))
+    assert main(["simulate", str(HUMAN), str(other), "--out", str(tmp_path / "sim_0.01")]) == 0
+    summary = json.loads((tmp_path / "sim_0.01" / "summary.json").read_text())
+    replayed = json.loads((tmp_path / "sim" / "summary.json").read_text())
+    assert summary["distance_m"] != pytest.approx(replayed["distance_m"], rel=1e-3)
