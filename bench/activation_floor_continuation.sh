@@ -3,7 +3,8 @@
 # by step. A gait found at one floor falls at a floor 10 % lower (the shipped 1.3 m/s gait, found at
 # GH's 0.01, falls within 2 s at 0.009), so each step searches from the last step's best, until its
 # best is feasible (score > 2; with the graded walking test inside: a gait that passes it), adding
-# 15 generations at a time, up to four tries.
+# 15 generations at a time, up to four tries; a step that never passes stops the run (exit 1), its
+# best left in its folder to resume from.
 #   bash bench/activation_floor_continuation.sh [GENERATIONS] [WORKERS]
 # START (default morphologies/human/genomes/speed_1.3.json), FLOORS (default "0.009 0.007 0.005
 # 0.0035 0.0025 0.0018 0.0013 0.001"), SPEED (default 1.3), SEED (default 9), OUT (default
@@ -25,13 +26,18 @@ for floor in ${FLOORS:-0.009 0.007 0.005 0.0035 0.0025 0.0018 0.0013 0.001}; do
         -e "s/target_speed_m_per_s: 1.3/target_speed_m_per_s: ${SPEED:-1.3}/" \
         "${CONFIG:-config/search/human_reflex_floor_cost_at_speed_graded.yaml}" > "$out.yaml"
     gens=$generations
+    passed=no
     for attempt in 1 2 3 4; do
         .venv/bin/python -m pipeline evolve morphologies/human --config "$out.yaml" --genome "$prev" \
             --seed "${SEED:-9}" --generations "$gens" --workers "$workers" --out "$out" --quiet
         score=$(.venv/bin/python -c "import json; print(json.load(open('$out/best.json'))['fitness_m'])")
         echo "floor $floor: $gens generations, best $score"
-        if .venv/bin/python -c "import sys; sys.exit(0 if $score > 2 else 1)"; then break; fi
+        if .venv/bin/python -c "import sys; sys.exit(0 if $score > 2 else 1)"; then passed=yes; break; fi
         gens=$((gens + 15))
     done
+    if [ "$passed" = no ]; then
+        echo "floor $floor: no gait that passes after $gens generations; stopping ($out)" >&2
+        exit 1
+    fi
     prev=$out/best.json
 done
