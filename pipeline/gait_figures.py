@@ -371,6 +371,14 @@ def _at(traj: pd.DataFrame, column: str, times: Sequence[float]) -> np.ndarray:
     return np.interp(times, traj["time_s"].to_numpy(float), traj[column].to_numpy(float))
 
 
+def _window_distance(traj: pd.DataFrame, start_s: float) -> tuple[list[float], float]:
+    """([start, end] s of the window ``start_s`` → the run's end, the hip's forward travel over it, m)."""
+    t = traj["time_s"].to_numpy(float)
+    window = [max(float(start_s), float(t[0])), float(t[-1])]
+    x_column = "hip_x_m" if "hip_x_m" in traj.columns else "hat_x_m"
+    return window, float(np.diff(_at(traj, x_column, window))[0])
+
+
 def cost_split(traj: pd.DataFrame | str | Path, body_mass_kg: float | None = None,
                start_s: float = STEADY_START_S) -> dict:
     """Metabolic cost by part over ``start_s`` → the end of the run (module docstring).
@@ -381,10 +389,7 @@ def cost_split(traj: pd.DataFrame | str | Path, body_mass_kg: float | None = Non
     (total − sum); and ``start_s``, ``end_s`` (s), ``distance_m`` (hip), ``speed_m_per_s``,
     ``body_mass_kg``, ``energetics`` (the driving model's name, if the run says)."""
     traj, mass = _run(traj, body_mass_kg)
-    t = traj["time_s"].to_numpy(float)
-    window = [max(float(start_s), float(t[0])), float(t[-1])]
-    x_column = "hip_x_m" if "hip_x_m" in traj.columns else "hat_x_m"
-    distance = float(np.diff(_at(traj, x_column, window))[0])
+    window, distance = _window_distance(traj, start_s)
     scale = 1.0 / (mass * distance) if distance > 0 else math.nan
 
     def per_kg_m(column):
@@ -411,18 +416,17 @@ def cost_by_muscle(traj: pd.DataFrame | str | Path, body_mass_kg: float | None =
     without muscle–tendon units. The groups' costs add up to the window's total."""
     traj, mass = _run(traj, body_mass_kg)
     units = [c[:-len("_power_W")] for c in traj.columns
-             if c.endswith("_power_W") and c != "metabolic_power_W" and f"{c[:-len('_power_W')]}_activation" in traj]
+             if c.endswith("_power_W") and f"{c[:-len('_power_W')]}_activation" in traj]
     t = traj["time_s"].to_numpy(float)
     keep = t >= start_s
     if not units or keep.sum() < 2:
         return {}
     t = t[keep]
-    x_column = "hip_x_m" if "hip_x_m" in traj.columns else "hat_x_m"
-    distance = float(traj[x_column].to_numpy(float)[keep][-1] - traj[x_column].to_numpy(float)[keep][0])
+    _, distance = _window_distance(traj, start_s)  # the same distance as cost_split's
     duration = t[-1] - t[0]
     out: dict[str, dict] = {}
     for unit in units:
-        side, _, group = unit.partition("_")
+        _, _, group = unit.partition("_")
         power = traj[f"{unit}_power_W"].to_numpy(float)[keep]
         activation = traj[f"{unit}_activation"].to_numpy(float)[keep]
         row = out.setdefault(group, {"cost_J_per_kg_m": 0.0, "mean_activation": 0.0, "peak_activation": 0.0})
