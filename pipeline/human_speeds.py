@@ -65,7 +65,7 @@ from pipeline.files import atomic_write_json, atomic_write_text
 from pipeline.gait import gait_metrics
 from pipeline.optimise.checkpoint import hash_folder
 from pipeline.report import NET, GateSettings, judge_gate
-from pipeline.settings import SimulationSettings
+from pipeline.settings import ModelSettings, SimulationSettings
 
 GRID_SPEEDS_M_PER_S = (0.6, 0.8, 1.0, 1.2, 1.4, 1.6)
 WALK_SPEED_M_PER_S = 1.3
@@ -80,6 +80,7 @@ WINDOW_START_S = DEFAULT_WINDOW_START_S  # 3 s
 RMS_LIMIT_DEG = 10.0
 SIDE = "right"  # the leg whose landmarks and joint angles are judged (the figures' leg)
 COST_BASIS = "muscle-only gross, Umberger 2003 on the fibres, 3 s to end"
+MIN_ACTIVATION = ModelSettings().minimum_activation  # GH's 0.01, the default floor
 NEW_MODEL = ("muscle_tendon", "umberger2003")
 COST_AT_SPEED = "pipeline.cost_at_speed:make_cost_at_speed_fitness"
 PASSED_IN_SEARCH = "passed in search"
@@ -264,10 +265,14 @@ def _finite(value) -> float | None:
     return value if math.isfinite(value) else None
 
 
-def cost_basis(muscle_model: str, energetics: str) -> str:
-    """What the row's Umberger cost is: `COST_BASIS` for the new model, else what stands in its place."""
+def cost_basis(muscle_model: str, energetics: str, minimum_activation: float = MIN_ACTIVATION,
+               muscle_mass_basis: str = "fibre_force") -> str:
+    """What the row's Umberger cost is: `COST_BASIS` for the new model (with its activation floor
+    and muscle-mass basis where they are not the defaults), else what stands in its place."""
     if muscle_model == "muscle_tendon":
-        return COST_BASIS
+        settings = ([f"activation floor {minimum_activation:g}"] if minimum_activation != MIN_ACTIVATION else []) + \
+                   ([f"muscle masses from GH's forces ({muscle_mass_basis})"] if muscle_mass_basis != "fibre_force" else [])
+        return COST_BASIS + (f" ({'; '.join(settings)})" if settings else "")
     if energetics == "umberger2003":
         return "muscle-only gross, Umberger 2003 on the whole muscle (rigid 2003 muscles), 3 s to end"
     return f"no Umberger cost: the rigid 2003 muscles under {energetics} (its cost is the Minetti & Alexander column)"
@@ -405,7 +410,8 @@ def judge_run(target_speed_m_per_s: float, gait_file: str | Path, run_dir: str |
         search_cost_J_per_kg_m=record.search_cost_J_per_kg_m, replayed_score=costs.get("score"),
         replay_matches_search=replay_matches(record, costs.get("score")),
         searched_on_this_body=same_body(record, summary.get("morphology")),
-        cost_basis=cost_basis(model.muscle_model, model.energetics), note=note)
+        cost_basis=cost_basis(model.muscle_model, model.energetics, model.minimum_activation,
+                              model.muscle_mass_basis), note=note)
 
 
 
@@ -545,12 +551,16 @@ def walk_checks(rows: Sequence[SpeedRow], speed: float = WALK_SPEED_M_PER_S) -> 
 
 
 def new_model_check(rows: Sequence[SpeedRow]) -> Check:
-    """Every gait is the new model: muscle–tendon units under Umberger 2003."""
+    """Every gait is the new model (muscle–tendon units under Umberger 2003), all on one cost basis
+    (the same activation floor and muscle masses): a curve across speeds compares like with like."""
     others = [f"{speed_text(r.target_speed_m_per_s)} m/s ({Path(r.gait_file).name}: {r.muscle_model}, {r.energetics})"
               for r in rows if not r.is_new_model]
-    return Check("every gait is the new model (muscle-tendon units, Umberger 2003 driving)",
-                 "; ".join(others) if others else f"all {len(rows)}", f"muscle_model {NEW_MODEL[0]}, "
-                 f"energetics {NEW_MODEL[1]}", bool(rows) and not others)
+    bases = sorted({r.cost_basis for r in rows if r.is_new_model})
+    mixed = [f"{len(bases)} cost bases: " + " | ".join(bases)] if len(bases) > 1 else []
+    return Check("every gait is the new model (muscle-tendon units, Umberger 2003 driving), all on one cost basis",
+                 "; ".join(others + mixed) if others or mixed else f"all {len(rows)}: {bases[0] if bases else ''}",
+                 f"muscle_model {NEW_MODEL[0]}, energetics {NEW_MODEL[1]}, one activation floor and muscle-mass basis",
+                 bool(rows) and not others and not mixed)
 
 
 def verdicts(rows: Sequence[SpeedRow], grid: Sequence[float] = GRID_SPEEDS_M_PER_S) -> list[Check]:
@@ -619,13 +629,19 @@ def _shown_path(path) -> str:
         return str(path)
 
 
-def by_muscle_lines(by_muscle: Mapping[str, Mapping[str, float]]) -> list[str]:
+def rows_cost_basis(rows: Sequence[SpeedRow]) -> str:
+    """The cost basis the new-model rows share (`COST_BASIS` if none is), or theirs joined by " | "."""
+    bases = sorted({r.cost_basis for r in rows if r.is_new_model})
+    return " | ".join(bases) if bases else COST_BASIS
+
+
+def by_muscle_lines(by_muscle: Mapping[str, Mapping[str, float]], basis: str = COST_BASIS) -> list[str]:
     """The 1.3 m/s gait's cost by muscle group (`gait_figures.cost_by_muscle`) as markdown."""
     if not by_muscle:
         return []
     total = sum(r["cost_J_per_kg_m"] for r in by_muscle.values())
     lines = ["", f"## Where the {speed_text(WALK_SPEED_M_PER_S)} m/s gait's energy goes", "",
-             f"{COST_BASIS}, both legs summed: {total:.2f} J/kg/m.", "",
+             f"{basis}, both legs summed: {total:.2f} J/kg/m.", "",
              "| muscle group | cost (J/kg/m) | share | mean activation | peak activation |", "|---|---|---|---|---|"]
     lines += [f"| {group.replace('_', ' ')} | {r['cost_J_per_kg_m']:.2f} | {r['cost_J_per_kg_m'] / total:.0%} | "
               f"{r['mean_activation']:.3f} | {r['peak_activation']:.2f} |" for group, r in by_muscle.items()]
@@ -640,7 +656,7 @@ def markdown(rows: Sequence[SpeedRow], checks: Sequence[Check], missing: Sequenc
     passed = sum(c.passes for c in checks)
     lines = ["# The human at prescribed speeds (issue 22)", "",
              f"Each gait replayed as `python -m pipeline simulate morphologies/human <file> --out R` does. Cost: "
-             f"{COST_BASIS} (the cost-at-speed objective's window: {WINDOW_START_S:g} s to the end of the run), "
+             f"{rows_cost_basis(rows)} (the cost-at-speed objective's window: {WINDOW_START_S:g} s to the end of the run), "
              f"J/kg/m; Minetti & Alexander 1997 on the same fibres beside it. Measured net: {relation.name} "
              f"({relation.status}, `{_shown_path(relation.path)}`, {relation.speeds_m_per_s[0]:.2f}–{relation.speeds_m_per_s[-1]:.2f} "
              f"m/s), read linearly at the speed held, no value outside its rows. Stride frequency and duty factor: "
@@ -653,7 +669,7 @@ def markdown(rows: Sequence[SpeedRow], checks: Sequence[Check], missing: Sequenc
     lines += ["", f"## Verdicts: {passed} of {len(checks)} pass", ""]
     lines += [f"- **{'PASS' if c.passes else 'FAIL'}** {c.name}: {c.measured} (threshold: {c.threshold})"
               for c in checks]
-    lines += by_muscle_lines(by_muscle or {})
+    lines += by_muscle_lines(by_muscle or {}, rows_cost_basis(rows))
     if figures:
         lines += ["", "## Figures", ""] + [f"- `{f}`" for f in figures]
     return "\n".join(lines) + "\n"
@@ -723,7 +739,7 @@ def write_outputs(rows: Sequence[SpeedRow], checks: Sequence[Check], missing: Se
     names = [p.name for p in written if p.suffix == ".png"]
     atomic_write_text(out / "human_speeds.md", markdown(rows, checks, missing, relation, names, by_muscle))
     atomic_write_json(out / "human_speeds.json", {
-        "cost_basis": COST_BASIS, "net_relation": relation.describe(), "missing_m_per_s": list(missing),
+        "cost_basis": rows_cost_basis(rows), "net_relation": relation.describe(), "missing_m_per_s": list(missing),
         "rows": [asdict(r) for r in rows], "checks": [asdict(c) for c in checks]})
     return written + [out / "human_speeds.csv", out / "human_speeds.md", out / "human_speeds.json"]
 

@@ -1059,7 +1059,8 @@ class BodyModel:
         body = self.body
         coord = {name: int(body.joint_coord[j]) for j, name in enumerate(body.joint_names)}
         sign = {name: float(body.joint_flexion_sign[j]) for j, name in enumerate(body.joint_names)}
-        return mtm.pack_block(morphology, coord, sign, settings.energetics, settings.minimum_activation)
+        return mtm.pack_block(morphology, coord, sign, settings.energetics, settings.minimum_activation,
+                              settings.muscle_mass_basis)
 
     def _build_kinematic_tree(self, exu) -> None:
         from exudyn.itemInterface import NodeGenericODE2, ObjectKinematicTree

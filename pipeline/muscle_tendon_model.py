@@ -30,6 +30,7 @@ import numpy as np
 from numba import njit
 
 from pipeline import muscle_tendon as mt
+from pipeline.settings import MUSCLE_MASS_BASES
 
 # header: number of units, number of spans, energetics model (0 Minetti-Alexander, 1 Umberger),
 # the lowest excitation and activation of every unit
@@ -60,11 +61,30 @@ def block_length(n_units: int, n_spans: int) -> int:
     return HEADER + n_units * (UNIT_FIELDS + STATE_FIELDS + SAVED_FIELDS) + n_spans * SPAN_FIELDS + GLOBAL_FIELDS
 
 
+def unit_muscle_mass_kg(unit, basis: str = "fibre_force") -> float:
+    """The muscle mass (kg) Umberger's heat rates scale with: `pipeline.muscle_tendon.muscle_mass_kg`
+    of a force and l_opt. ``"fibre_force"``: the fibre's F_max (the table's). ``"muscle_force"``: the
+    force of the muscle whose joint strength the unit has at moment arm r0, F_max × ρ (ρ the mean of
+    its spans' length factors): the table's F_max is GH's ÷ ρ (this model moves the fibre by ρ r0
+    and so pulls with ρ r0 too), so this is GH2010's own F_max, the mass SCONE's EffortMeasure
+    gives GH's muscles (docs/muscle_tendon.md, "Muscle mass")."""
+    if basis == "fibre_force":
+        force = unit.max_isometric_force_N
+    elif basis == "muscle_force":
+        rho = sum(s.length_factor for s in unit.spans) / len(unit.spans)
+        force = unit.max_isometric_force_N * rho
+    else:
+        raise ValueError(f"muscle mass basis: expected one of {MUSCLE_MASS_BASES}, found {basis!r}")
+    return float(mt.muscle_mass_kg(force, unit.optimal_fibre_length_m))
+
+
 def pack_block(morphology, joint_coord: dict, joint_flexion_sign: dict, energetics: str,
-               minimum_activation: float = mt.MIN_ACTIVATION) -> np.ndarray:
+               minimum_activation: float = mt.MIN_ACTIVATION,
+               muscle_mass_basis: str = "fibre_force") -> np.ndarray:
     """The MTU block of ``morphology.muscle_tendon_units``: ``joint_coord`` / ``joint_flexion_sign``
     map a joint name to its coordinate index and flexion sign (+1: flexion turns it positive);
-    ``minimum_activation`` the lowest excitation and activation of every unit."""
+    ``minimum_activation`` the lowest excitation and activation of every unit; ``muscle_mass_basis``
+    the force each unit's muscle mass comes from (`unit_muscle_mass_kg`)."""
     units = list(morphology.muscle_tendon_units)
     spans = [(i, s) for i, u in enumerate(units) for s in u.spans]
     block = np.zeros(block_length(len(units), len(spans)))
@@ -80,7 +100,7 @@ def pack_block(morphology, joint_coord: dict, joint_flexion_sign: dict, energeti
         row[U_COSPEN] = u.cos_pennation
         row[U_VMAX] = u.vmax_lengths_per_s
         row[U_LREF] = u.reference_length_m
-        row[U_MASS] = mt.muscle_mass_kg(u.max_isometric_force_N, u.optimal_fibre_length_m)
+        row[U_MASS] = unit_muscle_mass_kg(u, muscle_mass_basis)
         row[U_FAST] = u.fast_twitch_fraction
         row[U_SIDE] = SIDES.index(u.side)
         row[U_GROUP] = GROUPS.index(u.group)

@@ -39,6 +39,7 @@ DEFAULT_SOURCE = "default"
 FORMULATIONS = ("kinematic_tree", "generic_ode2")
 ENERGETICS_MODELS = ("minetti_alexander", "umberger2003")  # pipeline.muscle
 MUSCLE_MODELS = ("rigid_2003", "muscle_tendon")
+MUSCLE_MASS_BASES = ("fibre_force", "muscle_force")  # pipeline.muscle_tendon_model.unit_muscle_mass_kg
 CONTROLLER_KINDS = ("pattern", "reflex")
 
 
@@ -122,7 +123,7 @@ def settings_dict(settings) -> dict:
 
 
 _ENERGETICS_FIELDS = ("energetics", "fibre_length_fraction", "fast_twitch_fraction", "muscle_model",
-                      "minimum_activation")
+                      "minimum_activation", "muscle_mass_basis")
 
 
 @dataclass(frozen=True)
@@ -168,6 +169,11 @@ class ModelSettings:
     # default; Umberger's activation–maintenance heat grows as A^0.6, so a floor costs heat even
     # where a muscle is silent (docs/muscle_tendon.md, "The activation floor")
     minimum_activation: float = 0.01
+    # "muscle_tendon" only: the force each unit's muscle mass (Umberger's heat is per kg) comes
+    # from: "fibre_force", the table's F_max (GH's ÷ ρ); "muscle_force", F_max × ρ, GH's own
+    # F_max, the mass SCONE gives GH's muscles (pipeline.muscle_tendon_model.unit_muscle_mass_kg;
+    # docs/muscle_tendon.md, "Muscle mass")
+    muscle_mass_basis: str = "fibre_force"
 
     def __post_init__(self):
         p: list[str] = []
@@ -185,6 +191,8 @@ class ModelSettings:
                "fast_twitch_fraction", "a number in [0, 1]", self.fast_twitch_fraction)
         _check(p, _is_number(self.minimum_activation) and 0 < self.minimum_activation < 1,
                "minimum_activation", "a number in (0, 1)", self.minimum_activation)
+        _check(p, self.muscle_mass_basis in MUSCLE_MASS_BASES, "muscle_mass_basis",
+               f"one of {MUSCLE_MASS_BASES}", self.muscle_mass_basis)
         if p:
             raise SettingsError(p)
 

@@ -175,6 +175,19 @@ def test_a_rigid_2003_gait_fails_the_new_model_check():
     assert "no Umberger cost" in hs.cost_basis("rigid_2003", "minetti_alexander")
 
 
+def test_gaits_on_different_activation_floors_or_muscle_masses_fail_the_one_basis_check():
+    """A curve across speeds compares like with like: each row's cost basis names its floor and
+    muscle-mass basis where they are not the defaults, and rows on two bases fail the check."""
+    floor = hs.cost_basis("muscle_tendon", "umberger2003", 0.001)
+    masses = hs.cost_basis("muscle_tendon", "umberger2003", 0.01, "muscle_force")
+    assert "activation floor 0.001" in floor and "muscle_force" in masses and "floor" not in masses
+    light = replace(BASE, cost_basis=masses)
+    assert hs.new_model_check([light, replace(light, target_speed_m_per_s=1.0)]).passes
+    check = hs.new_model_check([BASE, light])
+    assert not check.passes and "2 cost bases" in check.measured
+    assert hs.rows_cost_basis([light]) == masses
+
+
 # ---------------------------------------------------------------------------------------
 # What the gait files record, and finding them
 

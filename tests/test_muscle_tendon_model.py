@@ -443,6 +443,48 @@ def test_minimum_activation_is_checked_and_kept_out_of_default_settings_identity
     assert ModelSettings(minimum_activation=0.001).as_dict()["minimum_activation"] == 0.001
 
 
+def test_the_muscle_force_basis_takes_each_units_mass_from_gh_s_own_force(human):
+    """``muscle_mass_basis="muscle_force"``: each unit's mass is F_max × ρ / 0.25 MPa × 1059.7 kg/m³ ×
+    l_opt (written out; ρ its spans' length factor), so the soleus, hip flexor and gluteus (ρ 0.5,
+    F_max = GH's × 2) weigh half what the default fibre-force basis gives them and the others (ρ 0.7)
+    0.7 of it; the silent floor's heat (the same state under both) scales with those masses, and
+    nothing else in the step changes."""
+    units = human.muscle_tendon_units
+    ratios = {}
+    for u in units:
+        rho = sum(s.length_factor for s in u.spans) / len(u.spans)
+        by_hand = u.max_isometric_force_N * rho / 0.25e6 * 1059.7 * u.optimal_fibre_length_m
+        assert mtm.unit_muscle_mass_kg(u, "muscle_force") == pytest.approx(by_hand, rel=1e-12)
+        ratios[u.group] = mtm.unit_muscle_mass_kg(u, "muscle_force") / mtm.unit_muscle_mass_kg(u)
+    assert ratios["soleus"] == pytest.approx(0.5) and ratios["hip_flexor"] == pytest.approx(0.5)
+    assert ratios["vasti"] == pytest.approx(0.7) and ratios["hamstrings"] == pytest.approx(0.7)
+    per_leg = sum(mtm.unit_muscle_mass_kg(u, "muscle_force") for u in units if u.side == "right")
+    assert 4.0 < per_leg < 5.0  # 4.6 kg a leg (7.5 on the fibre-force basis)
+    with pytest.raises(ValueError, match="muscle mass basis"):
+        mtm.unit_muscle_mass_kg(units[0], "volume")
+    states, powers = [], []
+    for basis in ("fibre_force", "muscle_force"):
+        model = BodyModel(human, ModelSettings(muscle_model="muscle_tendon", energetics="umberger2003",
+                                               muscle_mass_basis=basis))
+        q = model.standing_q.copy()
+        mtm.initialise_fibres(model.mtu, q, 0.01)
+        for k in range(200):  # silent, standing still: the fibres settle, heat only
+            mtm.begin_step(model.mtu, k * 0.002, (k + 1) * 0.002)
+            mtm.advance_units(model.mtu, q, np.zeros(model.ncoord), np.zeros(len(units)), 0.002)
+        states.append(mtm.state_view(model.mtu)[:, [mtm.X_LCE, mtm.X_ACT, mtm.X_FORCE]].copy())
+        powers.append(mtm.state_view(model.mtu)[:, mtm.X_POWER].copy())
+    np.testing.assert_array_equal(states[0], states[1])
+    expected = [ratios[u.group] for u in units]
+    np.testing.assert_allclose(powers[1] / powers[0], expected, rtol=1e-6)
+
+
+def test_muscle_mass_basis_is_checked_and_kept_out_of_default_settings_identity():
+    with pytest.raises(Exception, match="muscle_mass_basis"):
+        ModelSettings(muscle_mass_basis="volume")
+    assert "muscle_mass_basis" not in ModelSettings().as_dict()
+    assert ModelSettings(muscle_mass_basis="muscle_force").as_dict()["muscle_mass_basis"] == "muscle_force"
+
+
 # ---------------------------------------------------------------------------------------
 # the 2003 rigid model
 
