@@ -329,3 +329,31 @@ def test_a_floor_0001_candidate_replays_with_its_floor_as_its_search_scored_it(t
     summary = json.loads((tmp_path / "sim_0.01" / "summary.json").read_text())
     replayed = json.loads((tmp_path / "sim" / "summary.json").read_text())
     assert summary["distance_m"] != pytest.approx(replayed["distance_m"], rel=1e-3)
+
+
+def test_the_shipped_1_3_gait_replays_on_gh_s_muscle_masses_as_its_search_scored_it(tmp_path):
+    """morphologies/human/genomes/speed_1.3.json records muscle_mass_basis muscle_force, and the plain
+    `simulate` command replays it to its search's score (within 1 %), passing the walking test in
+    search; its row's cost basis says so. On the default fibre-force masses the same genome makes
+    the same strides (the energy is integrated in the same solve, so the runs agree to the solver's
+    tolerance at first and part later) and pays more heat: 0.5-0.7x on GH's masses (the units' rho).
+    """
+    gait = HUMAN / "genomes" / "speed_1.3.json"
+    data = json.loads(gait.read_text())
+    assert data["settings"]["simulation"]["model"]["muscle_mass_basis"] == "muscle_force"
+    assert main(["simulate", str(HUMAN), str(gait), "--out", str(tmp_path / "sim")]) == 0
+    row = hs.judge_run(1.3, gait, tmp_path / "sim", RELATION)
+    assert row.walking_test == "passed in search" and row.replay_matches_search is True
+    assert row.cost_umberger_J_per_kg_m == pytest.approx(row.search_cost_J_per_kg_m, rel=0.01)
+    assert "muscle_force" in row.cost_basis
+    del data["settings"]["simulation"]["model"]["muscle_mass_basis"]
+    other = tmp_path / "speed_1.3.json"
+    other.write_text(json.dumps(data))
+    assert main(["simulate", str(HUMAN), str(other), "--out", str(tmp_path / "fibre")]) == 0
+    light = pd.read_csv(tmp_path / "sim" / "trajectory.csv")
+    heavy = pd.read_csv(tmp_path / "fibre" / "trajectory.csv")
+    i = int(np.searchsorted(light["time_s"], 2.0))
+    assert light["time_s"].iloc[i] == heavy["time_s"].iloc[i]
+    assert abs(light["hip_x_m"].iloc[i] - heavy["hip_x_m"].iloc[i]) < 0.01
+    ratio = light["muscle_energy_maintenance_J"].iloc[i] / heavy["muscle_energy_maintenance_J"].iloc[i]
+    assert 0.5 < ratio < 0.7
