@@ -271,7 +271,7 @@ def cost_basis(muscle_model: str, energetics: str, minimum_activation: float = M
     and muscle-mass basis where they are not the defaults), else what stands in its place."""
     if muscle_model == "muscle_tendon":
         settings = ([f"activation floor {minimum_activation:g}"] if minimum_activation != MIN_ACTIVATION else []) + \
-                   ([f"muscle masses from GH's forces ({muscle_mass_basis})"] if muscle_mass_basis != "fibre_force" else [])
+                   ([f"GH's muscle masses, muscle_mass_basis {muscle_mass_basis}"] if muscle_mass_basis != "fibre_force" else [])
         return COST_BASIS + (f" ({'; '.join(settings)})" if settings else "")
     if energetics == "umberger2003":
         return "muscle-only gross, Umberger 2003 on the whole muscle (rigid 2003 muscles), 3 s to end"

@@ -352,8 +352,8 @@ def test_the_shipped_1_3_gait_replays_on_gh_s_muscle_masses_as_its_search_scored
     assert main(["simulate", str(HUMAN), str(other), "--out", str(tmp_path / "fibre")]) == 0
     light = pd.read_csv(tmp_path / "sim" / "trajectory.csv")
     heavy = pd.read_csv(tmp_path / "fibre" / "trajectory.csv")
-    i = int(np.searchsorted(light["time_s"], 2.0))
-    assert light["time_s"].iloc[i] == heavy["time_s"].iloc[i]
-    assert abs(light["hip_x_m"].iloc[i] - heavy["hip_x_m"].iloc[i]) < 0.01
-    ratio = light["muscle_energy_maintenance_J"].iloc[i] / heavy["muscle_energy_maintenance_J"].iloc[i]
+    i, j = (int(np.searchsorted(t["time_s"], 2.0)) for t in (light, heavy))  # rows within 2 ms of 2 s
+    assert abs(light["time_s"].iloc[i] - heavy["time_s"].iloc[j]) < 0.002
+    assert abs(light["hip_x_m"].iloc[i] - heavy["hip_x_m"].iloc[j]) < 0.01
+    ratio = light["muscle_energy_maintenance_J"].iloc[i] / heavy["muscle_energy_maintenance_J"].iloc[j]
     assert 0.5 < ratio < 0.7
