@@ -106,3 +106,25 @@ def pattern_comparison(traj: pd.DataFrame, metrics: GaitMetrics, pattern_csv: st
               "note": None if comparison else "no whole stride of the model: nothing to compare"}
     atomic_write_json(out / "gait_pattern.json", record)
     return [out / "gait_pattern.json"] + figures.plot_gait_pattern(cycle, pattern, comparison, out / "gait_pattern")
+
+
+# ---------------------------------------------------------------------------------------
+# The steady state a shipped gait records (`pipeline.ship`)
+
+STEADY_KEYS = ("speed_m_per_s", "mean_metabolic_power_W", "cost_of_transport_J_per_m", "cost_of_transport_J_per_kg_m",
+               "stride_length_m", "stride_frequency_per_s", "stride_period_cv", "duty_factor",
+               "double_support_fraction", "flight_fraction", "heel_load_share", "stance_knee_flexion_mean_rad",
+               "foot_posture", "gait_label", "n_strides", "steady_start_s", "steady_end_s")
+
+
+def steady_state(morphology_dir: str | Path, candidate: str | Path, work: Path) -> dict:
+    """Steady-state metrics (`STEADY_KEYS`) of a gait file, simulated into ``work/run`` and measured
+    the way the reports measure them (`analyse_result`); what ``ship`` records."""
+    from pipeline.settings import SimulationSettings
+    from pipeline.simulate import record_run
+
+    run = work / "run"
+    record_run(morphology_dir, candidate, SimulationSettings.from_dict(genome_settings(candidate)), run)
+    metrics, _ = analyse_result(run, animation=False)
+    data = metrics.to_dict()
+    return {k: data[k] for k in STEADY_KEYS if k in data}

@@ -7,6 +7,7 @@ to disk, then renamed over the target; the folder is synced so the rename surviv
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import json
 import os
 from pathlib import Path
@@ -60,3 +61,25 @@ def atomic_write_text(path: str | Path, text: str) -> None:
 def atomic_write_json(path: str | Path, data, indent: int = 2) -> None:
     """Write ``data`` as indented JSON (numpy scalars as floats, non-ASCII kept) plus a newline."""
     atomic_write_text(path, json.dumps(data, indent=indent, default=float, ensure_ascii=False) + "\n")
+
+
+def hash_folder(folder: str | Path) -> str:
+    """SHA-256 of a morphology folder's body: its top-level tables and metadata (sorted names
+    and bytes). Subfolders (e.g. ``genomes/``, where searches ship their results) and hidden
+    files are left out, so shipping a genome does not invalidate every checkpoint."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise FileNotFoundError(f"{folder}: expected a morphology folder, found none")
+    digest = hashlib.sha256()
+    files = sorted(p for p in folder.iterdir() if p.is_file() and not p.name.startswith(".")
+                   and p.suffix in (".csv", ".yaml", ".yml"))
+    for path in files:
+        data = path.read_bytes()
+        digest.update(path.relative_to(folder).as_posix().encode() + b"\0")
+        digest.update(len(data).to_bytes(8, "little") + data)
+    return digest.hexdigest()
+
+
+def hash_file(path: str | Path) -> str:
+    """SHA-256 of one file's bytes."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()

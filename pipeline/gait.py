@@ -652,3 +652,8 @@ def gait_metrics(traj: pd.DataFrame, body_mass_kg: float, leg_length_m: float, *
         run_duration_s=float(t[-1] - t[0]), run_distance_m=run_distance, run_metabolic_energy_J=run_energy,
         run_cost_of_transport_J_per_m=run_energy / run_distance if run_distance > 0 else nan,
     )
+
+
+def speed_at_froude(froude_number: float, leg_length_m: float, gravity_m_per_s2: float = GRAVITY_M_PER_S2) -> float:
+    """Speed (m s⁻¹) at Froude number v² / (g L) for leg length L (m)."""
+    return math.sqrt(froude_number * gravity_m_per_s2 * leg_length_m)

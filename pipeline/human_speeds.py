@@ -7,9 +7,9 @@ caller passes that replay in: `pipeline.commands.human_speeds`) into ``OUT/runs/
 
 **Per gait** (`judge_run`, one `SpeedRow`), from the replay's trajectory:
 
-- the objective's window (`pipeline.cost_at_speed.window_from_trajectory`: 3 s to the end of the
+- the objective's window (`pipeline.speed_window.window_from_trajectory`: 3 s to the end of the
   run): the mean speed held (m s⁻¹), its error against the target, and the muscle-only gross cost
-  (J kg⁻¹ m⁻¹) of the driving energetics by `cost_at_speed.cost_at_speed` (the objective's own
+  (J kg⁻¹ m⁻¹) of the driving energetics by `speed_window.cost_at_speed` (the objective's own
   arithmetic; its score on the replay is ``replayed_score``), the other energetics' and Umberger's
   parts by `pipeline.gait_figures.cost_split` (``muscle_energy_other_model_J``: the model not
   driving the run, Minetti & Alexander 1997 when Umberger 2003 drives). The judged cost is
@@ -58,12 +58,11 @@ from matplotlib.figure import Figure
 
 from pipeline import gait_figures as gf
 from pipeline import metabolism
-from pipeline.cost_at_speed import (DEFAULT_SPEED_TOLERANCE, DEFAULT_WINDOW_START_S, cost_at_speed,
-                                    window_from_trajectory)
+from pipeline.speed_window import (DEFAULT_SPEED_TOLERANCE, DEFAULT_WINDOW_START_S, cost_at_speed,
+                                   window_from_trajectory)
 from pipeline.errors import ProblemsError, UserError
-from pipeline.files import atomic_write_json, atomic_write_text
+from pipeline.files import atomic_write_json, atomic_write_text, hash_folder
 from pipeline.gait import gait_metrics
-from pipeline.optimise.checkpoint import hash_folder
 from pipeline.report import NET, GateSettings, judge_gate
 from pipeline.settings import ModelSettings, SimulationSettings
 
@@ -142,7 +141,7 @@ class SearchRecord:
     fitness: float | None
     target_speed_m_per_s: float | None
     walking_test_inside: bool | None
-    morphology_sha256: str | None = None  # the body the search ran on (`optimise.checkpoint.hash_folder`)
+    morphology_sha256: str | None = None  # the body the search ran on (`pipeline.files.hash_folder`)
 
     @property
     def walking_test(self) -> str:
@@ -348,7 +347,7 @@ def replay_matches(record: SearchRecord, replayed_score: float | None) -> bool |
 
 def same_body(record: SearchRecord, morphology_dir: str | Path | None) -> bool | None:
     """Whether the search ran on ``morphology_dir``'s body as it is now (the gait file's
-    ``morphology_sha256`` against `optimise.checkpoint.hash_folder`); None if either is unknown."""
+    ``morphology_sha256`` against `pipeline.files.hash_folder`); None if either is unknown."""
     if record.morphology_sha256 is None or morphology_dir is None or not Path(morphology_dir).is_dir():
         return None
     return hash_folder(morphology_dir) == record.morphology_sha256

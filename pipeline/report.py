@@ -1154,11 +1154,11 @@ def speed_point(species: str, run_dir: str | Path, target_speed_m_per_s: float, 
     """One point of the speed grid from the search's best gait, simulated (``summary.json``,
     ``trajectory.csv``) and walking-tested (``robustness.json``): mean speed and muscle-only gross
     cost (J/kg/m) over the window from ``window_start_s`` to the run's end, as the objective
-    measured them (`pipeline.cost_at_speed`). ``usable``: the speed held within the tolerance,
+    measured them (`pipeline.speed_window`). ``usable``: the speed held within the tolerance,
     the energy limit reached (feasible) and the walking test passed."""
     import pandas as pd
 
-    from pipeline import cost_at_speed
+    from pipeline import speed_window
 
     run_dir = Path(run_dir)
     problems: list[str] = []
@@ -1166,10 +1166,10 @@ def speed_point(species: str, run_dir: str | Path, target_speed_m_per_s: float, 
     robustness = _read_json(run_dir / "robustness.json", problems)
     if problems:
         raise ReportError(problems)
-    window = cost_at_speed.window_from_trajectory(pd.read_csv(run_dir / "trajectory.csv"), window_start_s)
+    window = speed_window.window_from_trajectory(pd.read_csv(run_dir / "trajectory.csv"), window_start_s)
     reached = summary.get("reached_energy_limit", summary.get("stop_reason") == "energy_limit")
-    verdict = cost_at_speed.cost_at_speed(window, target_speed_m_per_s, float(summary["body_mass_kg"]), bool(reached),
-                                          speed_tolerance)
+    verdict = speed_window.cost_at_speed(window, target_speed_m_per_s, float(summary["body_mass_kg"]), bool(reached),
+                                         speed_tolerance)
     walking = RobustnessResult.from_dict(robustness)
     leg = float(summary["leg_length_m"])
     from pipeline.cost_speed_curves import DEFAULT_ENERGETICS, ENERGETICS_LABELS

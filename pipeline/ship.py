@@ -6,8 +6,9 @@
 CANDIDATE is a search's output (`python -m pipeline evolve`'s ``best.json``, or an older
 search's file with ``genome``, ``settings.simulation``, ``recipe`` and ``provenance``). The
 command runs the walking test (`pipeline.robustness.walking_test`) and refuses a gait that
-fails it, measures the steady state the way the reports do (``simulate`` then
-`pipeline.analyse.analyse_result`), and writes ``--out`` atomically with the genome, the
+fails it, measures the steady state the way the reports do (the command passes
+`pipeline.analyse.steady_state`: ``simulate`` then `pipeline.analyse.analyse_result`; this module,
+on the search's side, imports no analysis), and writes ``--out`` atomically with the genome, the
 settings it needs, the encoding's values and the provenance: the previous shipped file's
 stages (``--previous``, default ``--out`` itself) plus this candidate's (its command, seed,
 evaluations, wall and CPU time).
@@ -20,31 +21,15 @@ import sys
 import tempfile
 from dataclasses import asdict
 from pathlib import Path
+from typing import Callable
 
 from pipeline.errors import UserError
 
-STEADY_KEYS = ("speed_m_per_s", "mean_metabolic_power_W", "cost_of_transport_J_per_m", "cost_of_transport_J_per_kg_m",
-               "stride_length_m", "stride_frequency_per_s", "stride_period_cv", "duty_factor",
-               "double_support_fraction", "flight_fraction", "heel_load_share", "stance_knee_flexion_mean_rad",
-               "foot_posture", "gait_label", "n_strides", "steady_start_s", "steady_end_s")
 STAGE_KEYS = ("command", "encoding", "optimiser", "fitness", "seed", "evaluations", "wall_time_s", "cpu_time_s")
 
 
 class ShipError(UserError):
     """The candidate cannot be shipped (fails the walking test, or is unreadable)."""
-
-
-def steady_state(morphology_dir: str | Path, candidate: str | Path, work: Path) -> dict:
-    """Steady-state metrics of the candidate, measured the way the reports measure them."""
-    from pipeline.analyse import analyse_result
-    from pipeline.settings import SimulationSettings, genome_settings
-    from pipeline.simulate import record_run
-
-    run = work / "run"
-    record_run(morphology_dir, candidate, SimulationSettings.from_dict(genome_settings(candidate)), run)
-    metrics, _ = analyse_result(run, animation=False)
-    data = metrics.to_dict()
-    return {k: data[k] for k in STEADY_KEYS if k in data}
 
 
 def stage_of(candidate: dict, number: int, result: str) -> dict:
@@ -56,8 +41,11 @@ def stage_of(candidate: dict, number: int, result: str) -> dict:
 
 
 def ship(morphology_dir: str | Path, candidate_path: str | Path, out: str | Path, previous: str | Path | None = None,
-         stage_result: str | None = None, summary: str | None = None, machine: str | None = None) -> dict:
+         stage_result: str | None = None, summary: str | None = None, machine: str | None = None, *,
+         steady_state: Callable[[str | Path, str | Path, Path], dict]) -> dict:
     """Check and write the shipped file (see the module docstring); return what was written.
+    ``steady_state(morphology_dir, candidate, work_dir)`` measures the gait's steady state (the
+    command passes `pipeline.analyse.steady_state`: the search side does not import the analysis).
     Raises `ShipError` (and writes nothing) if the candidate fails the walking test."""
     from pipeline.controller import load_genome
     from pipeline.optimise.checkpoint import atomic_write_text

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 
+from pipeline.analyse import steady_state
 from pipeline.ship import ship
 
 
 def ship_command(args) -> int:
     shipped = ship(args.morphology, args.candidate, args.out, args.previous, args.stage_result, args.summary,
-                   args.machine)
+                   args.machine, steady_state=steady_state)
     print(json.dumps(shipped["provenance"]["steady_state"], indent=1))
     print(f"shipped {args.candidate} -> {args.out}")
     return 0

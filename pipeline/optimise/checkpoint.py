@@ -22,34 +22,13 @@ import numpy as np
 
 from pipeline.errors import UserError
 from pipeline.files import atomic_write_bytes, atomic_write_text  # noqa: F401 (atomic_write_text re-exported)
+from pipeline.files import hash_file, hash_folder  # noqa: F401  (re-exported)
 
 CHECKPOINT_VERSION = 1
 
 
 class CheckpointError(UserError):
     """A checkpoint is unreadable or was made by a run with other settings."""
-
-
-def hash_folder(folder: str | Path) -> str:
-    """SHA-256 of a morphology folder's body: its top-level tables and metadata (sorted names
-    and bytes). Subfolders (e.g. ``genomes/``, where searches ship their results) and hidden
-    files are left out, so shipping a genome does not invalidate every checkpoint."""
-    folder = Path(folder)
-    if not folder.is_dir():
-        raise FileNotFoundError(f"{folder}: expected a morphology folder, found none")
-    digest = hashlib.sha256()
-    files = sorted(p for p in folder.iterdir() if p.is_file() and not p.name.startswith(".")
-                   and p.suffix in (".csv", ".yaml", ".yml"))
-    for path in files:
-        data = path.read_bytes()
-        digest.update(path.relative_to(folder).as_posix().encode() + b"\0")
-        digest.update(len(data).to_bytes(8, "little") + data)
-    return digest.hexdigest()
-
-
-def hash_file(path: str | Path) -> str:
-    """SHA-256 of one file's bytes."""
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def _plain(value):

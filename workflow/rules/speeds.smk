@@ -5,7 +5,7 @@
 # search's best gait simulated and walking-tested; the points and the cost-speed curves
 # (pipeline.cost_speed_curves) go into the comparison report.
 
-from pipeline.cost_at_speed import speed_at_froude
+from pipeline.gait import speed_at_froude
 from pipeline.gait import leg_length_from_morphology
 
 from pipeline.constants import GRAVITY_M_PER_S2
