@@ -15,6 +15,7 @@
 # $OUT/${PREFIX}_<last floor>/best.json.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source bench/lib/evolve_until_passes.sh
 generations=${1:-10}
 workers=${2:-2}
 root=${OUT:-results/search/floor}
@@ -25,19 +26,7 @@ for floor in ${FLOORS:-0.009 0.007 0.005 0.0035 0.0025 0.0018 0.0013 0.001}; do
     sed -e "s/minimum_activation: 0.001/minimum_activation: $floor/" \
         -e "s/target_speed_m_per_s: 1.3/target_speed_m_per_s: ${SPEED:-1.3}/" \
         "${CONFIG:-config/search/human_reflex_floor_cost_at_speed_graded.yaml}" > "$out.yaml"
-    gens=$generations
-    passed=no
-    for attempt in 1 2 3 4; do
-        .venv/bin/python -m pipeline evolve morphologies/human --config "$out.yaml" --genome "$prev" \
-            --seed "${SEED:-9}" --generations "$gens" --workers "$workers" --out "$out" --quiet
-        score=$(.venv/bin/python -c "import json; print(json.load(open('$out/best.json'))['fitness_m'])")
-        echo "floor $floor: $gens generations, best $score"
-        if .venv/bin/python -c "import sys; sys.exit(0 if $score > 2 else 1)"; then passed=yes; break; fi
-        gens=$((gens + 15))
-    done
-    if [ "$passed" = no ]; then
-        echo "floor $floor: no gait that passes after $gens generations; stopping ($out)" >&2
-        exit 1
-    fi
+    evolve_until_passes "floor $floor" "$out.yaml" "$prev" "${SEED:-9}" "$generations" "$workers" "$out" \
+        || { echo "floor $floor: stopping" >&2; exit 1; }
     prev=$out/best.json
 done

@@ -10,6 +10,7 @@
 # run with its checkpoint; re-running resumes where it stopped. Speed v's best: $OUT/speed_<v>/best.json.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source bench/lib/evolve_until_passes.sh
 generations=${1:-20}
 workers=${2:-2}
 root=${OUT:-results/search/muscle_mass}
@@ -18,17 +19,6 @@ for v in ${SPEEDS:-0.6 0.8 1.0 1.2 1.3 1.4 1.6}; do
     out=$root/speed_$v
     sed "s/target_speed_m_per_s: 1.3/target_speed_m_per_s: $v/" \
         "${CONFIG:-config/search/human_reflex_muscle_mass_cost_at_speed_graded.yaml}" > "$out.yaml"
-    seed=${SEED:-$(echo "$v" | tr -d .)}
-    gens=$generations
-    passed=no
-    for attempt in 1 2 3 4; do
-        .venv/bin/python -m pipeline evolve morphologies/human --config "$out.yaml" \
-            --genome "${GENOMES:-morphologies/human/genomes}/speed_$v.json" \
-            --seed "$seed" --generations "$gens" --workers "$workers" --out "$out" --quiet
-        score=$(.venv/bin/python -c "import json; print(json.load(open('$out/best.json'))['fitness_m'])")
-        echo "speed $v: $gens generations, best $score"
-        if .venv/bin/python -c "import sys; sys.exit(0 if $score > 2 else 1)"; then passed=yes; break; fi
-        gens=$((gens + 15))
-    done
-    [ "$passed" = yes ] || echo "speed $v: no gait that passes after $gens generations ($out)" >&2
+    evolve_until_passes "speed $v" "$out.yaml" "${GENOMES:-morphologies/human/genomes}/speed_$v.json" \
+        "${SEED:-$(echo "$v" | tr -d .)}" "$generations" "$workers" "$out" || true
 done

@@ -80,6 +80,7 @@ RMS_LIMIT_DEG = 10.0
 SIDE = "right"  # the leg whose landmarks and joint angles are judged (the figures' leg)
 COST_BASIS = "muscle-only gross, Umberger 2003 on the fibres, 3 s to end"
 MIN_ACTIVATION = ModelSettings().minimum_activation  # GH's 0.01, the default floor
+MASS_BASIS = ModelSettings().muscle_mass_basis  # the default: the table's fibre force
 NEW_MODEL = ("muscle_tendon", "umberger2003")
 COST_AT_SPEED = "pipeline.cost_at_speed:make_cost_at_speed_fitness"
 PASSED_IN_SEARCH = "passed in search"
@@ -265,12 +266,12 @@ def _finite(value) -> float | None:
 
 
 def cost_basis(muscle_model: str, energetics: str, minimum_activation: float = MIN_ACTIVATION,
-               muscle_mass_basis: str = "fibre_force") -> str:
+               muscle_mass_basis: str = MASS_BASIS) -> str:
     """What the row's Umberger cost is: `COST_BASIS` for the new model (with its activation floor
     and muscle-mass basis where they are not the defaults), else what stands in its place."""
     if muscle_model == "muscle_tendon":
         settings = ([f"activation floor {minimum_activation:g}"] if minimum_activation != MIN_ACTIVATION else []) + \
-                   ([f"GH's muscle masses, muscle_mass_basis {muscle_mass_basis}"] if muscle_mass_basis != "fibre_force" else [])
+                   ([f"GH's muscle masses, muscle_mass_basis {muscle_mass_basis}"] if muscle_mass_basis != MASS_BASIS else [])
         return COST_BASIS + (f" ({'; '.join(settings)})" if settings else "")
     if energetics == "umberger2003":
         return "muscle-only gross, Umberger 2003 on the whole muscle (rigid 2003 muscles), 3 s to end"

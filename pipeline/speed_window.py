@@ -59,7 +59,8 @@ class CostAtSpeed:
 def cost_at_speed(window: SpeedWindow | None, target_speed_m_per_s: float, body_mass_kg: float,
                   reached_energy_limit: bool, speed_tolerance: float = DEFAULT_SPEED_TOLERANCE,
                   survived_fraction: float = 1.0) -> CostAtSpeed:
-    """Score one run (see the module docstring): a pure function of its window and outcome.
+    """Score one run (`pipeline.cost_at_speed`'s docstring: window, feasibility, score): a pure
+    function of its window and outcome.
     ``survived_fraction``: of the time to the window's start, the part the run lasted (0–1); used
     only when there is no window (the run ended first)."""
     if not (target_speed_m_per_s > 0 and body_mass_kg > 0 and speed_tolerance >= 0
