@@ -25,6 +25,7 @@ from pipeline.optimise.evaluate import EvaluationError, Evaluator, EvaluatorSpec
 from pipeline.optimise.ga import GeneticAlgorithm, next_population
 from pipeline.optimise.history import read_history
 from pipeline.optimise.operators import best_unique, breed, gaussian_mutation, roulette_select, roulette_weights
+from pipeline.optimise import run as run_module
 from pipeline.optimise.run import RunConfig, evolve
 from pipeline.optimise.settings import CMASettings, GASettings, SettingsError
 from pipeline.optimise.start import shaped_population
@@ -190,16 +191,28 @@ def test_same_seed_gives_the_same_run_twice_and_with_1_and_2_workers(tmp_path, o
 
 
 @pytest.mark.parametrize("optimiser", ["ga", "cmaes"])
-def test_resuming_a_checkpoint_gives_the_uninterrupted_run(tmp_path, optimiser):
+def test_resuming_a_checkpoint_gives_the_uninterrupted_run(tmp_path, optimiser, monkeypatch):
     config = RunConfig(optimiser=optimiser, seed=5, generations=10, ga=GASettings(population=16))
     evolve(config, sphere_spec(), tmp_path / "whole", checkpoint=tmp_path / "whole.ckpt", quiet=True)
     evolve(replace(config, generations=4), sphere_spec(), tmp_path / "parts", checkpoint=tmp_path / "p.ckpt", quiet=True)
     assert read_checkpoint(tmp_path / "p.ckpt")["state"]["optimiser"]["generation"] == 4
     evolve(config, sphere_spec(), tmp_path / "parts", checkpoint=tmp_path / "p.ckpt", quiet=True)
     assert outputs(tmp_path / "whole") == outputs(tmp_path / "parts")
-    # a finished run restarted does nothing more
+    # a finished run restarted does nothing more, and leaves its files byte for byte (a search
+    # started from its best.json keys its checkpoint on that file's hash)
+    files = {name: (tmp_path / "parts" / name).read_bytes() for name in ("best.json", "history.csv")}
+
+    class SlowClock:  # a restart whose own start-up (hashing, loading) takes a CPU second per reading
+        monotonic = staticmethod(time.monotonic)
+        seconds = time.process_time()
+
+        def process_time(self):
+            self.seconds += 1.0
+            return self.seconds
+    monkeypatch.setattr(run_module, "time", SlowClock())
     evolve(config, sphere_spec(), tmp_path / "parts", checkpoint=tmp_path / "p.ckpt", quiet=True)
     assert outputs(tmp_path / "whole") == outputs(tmp_path / "parts")
+    assert {name: (tmp_path / "parts" / name).read_bytes() for name in files} == files
 
 
 def test_sigkill_mid_generation_then_resume_gives_the_uninterrupted_result(tmp_path):

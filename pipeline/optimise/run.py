@@ -259,7 +259,7 @@ def _write_outputs(out_dir: Path, config: RunConfig, identity: dict, optimiser, 
                           "optimiser": _describe_optimiser(config, run.space), "start": config.start,
                           "start_genome": config.genome_path if config.start == "shaped" else None,
                           "fitness": run.objective, "evaluations": evaluations,
-                          "wall_time_s": round(history[-1].wall_s, 1), "cpu_time_s": round(run.cpu_s(), 1)}
+                          "wall_time_s": round(history[-1].wall_s, 1), "cpu_time_s": round(run.saved_cpu_s, 1)}
     out_dir.mkdir(parents=True, exist_ok=True)
     atomic_write_text(out_dir / "history.csv", history_csv(history))
     atomic_write_text(out_dir / "best.json", genome_json(genome, fitness, **info))
@@ -289,6 +289,7 @@ class _Run:
         self.objective = spec.factory + (f" {json.dumps(extra, sort_keys=True)}" if extra else "")
         self.command = command
         self.cpu_before_s = 0.0
+        self.saved_cpu_s = 0.0   # the CPU time the checkpoint holds; best.json records the same
         self.evaluator: Evaluator | None = None
         self._session_cpu0 = time.process_time()
 
@@ -350,10 +351,11 @@ def evolve(config: RunConfig, spec: EvaluatorSpec, out_dir: str | Path, workers:
     evaluator = None
 
     def save(optimiser, history, evaluations, stop_reason):
+        run.saved_cpu_s = run.cpu_s()
         save_checkpoint(checkpoint, identity, {"optimiser": optimiser.state_dict(),
                                                "history": [astuple(r) for r in history],
                                                "evaluations": evaluations, "wall_s": history[-1].wall_s,
-                                               "cpu_s": run.cpu_s(), "stop_reason": stop_reason})
+                                               "cpu_s": run.saved_cpu_s, "stop_reason": stop_reason})
 
     def outputs(optimiser, history, evaluations, stop_reason):
         _write_outputs(out_dir, config, identity, optimiser, history, evaluations, stop_reason, morphology_dir, run)
@@ -375,7 +377,7 @@ def evolve(config: RunConfig, spec: EvaluatorSpec, out_dir: str | Path, workers:
             optimiser = _restore_optimiser(config, state["optimiser"])
             history = [GenerationRecord(*row) for row in state["history"]]
             evaluations, stop_reason = state["evaluations"], state["stop_reason"]
-            run.cpu_before_s = state.get("cpu_s", 0.0)
+            run.cpu_before_s = run.saved_cpu_s = state.get("cpu_s", 0.0)
             began = time.monotonic() - state["wall_s"]
             _log(f"resuming from {checkpoint} at generation {optimiser.generation}", quiet)
         outputs(optimiser, history, evaluations, stop_reason)
