@@ -4,13 +4,25 @@ from __future__ import annotations
 from pipeline import derive
 from pipeline.derive import DeriveError, command_line, derive_morphology, parse_set, read_measured
 from pipeline.morphology import load_morphology
+from pipeline.plausibility import body_warnings
+
+
+def _warn(morphology, folder) -> str:
+    """Print each plausibility warning (`pipeline.plausibility`) on stderr; return a note for the
+    summary line ("" if none)."""
+    import sys
+    warnings = body_warnings(morphology, str(folder))
+    for warning in warnings:
+        print(f"warning: {warning}", file=sys.stderr)
+    return f"; {len(warnings)} plausibility warning{'s' if len(warnings) > 1 else ''} above" if warnings else ""
 
 
 def validate(args) -> int:
     for folder in args.morphology:
         morphology = load_morphology(folder)
+        note = _warn(morphology, folder)
         print(f"{folder}: valid ({morphology.species}, {len(morphology.segments)} segments, "
-              f"{len(morphology.muscles)} muscles, {morphology.total_mass_kg:.2f} kg)")
+              f"{len(morphology.muscles)} muscles, {morphology.total_mass_kg:.2f} kg{note})")
     return 0
 
 
@@ -36,9 +48,10 @@ def derive_command(args) -> int:
                                    measurements=measurements, species=args.species, specimen=args.specimen,
                                    force=args.force, command=command, bones_file=args.bones,
                                    body_mass_range=mass_range)
+    note = _warn(morphology, args.out)
     derived = sum(len(s.derived) for s in morphology.segments) + sum(len(m.derived) for m in morphology.muscles)
     print(f"{args.out}: written and valid ({morphology.species}, {morphology.total_mass_kg:.2f} kg; "
-          f"{derived} segment and muscle values derived)")
+          f"{derived} segment and muscle values derived{note})")
     return 0
 
 
