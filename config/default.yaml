@@ -14,7 +14,7 @@ seed: 2003
 genomes:
   hand_crafted: morphologies/human/genomes/hand_crafted.json
   shipped: genomes/best.json
-  transfer_from: human
+  transfer_from: nearest   # a species without a gait starts from the most alike body's (pipeline.proportions)
   shaped_from: shipped
   try_shipped_best: true
 search:

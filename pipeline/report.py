@@ -319,6 +319,9 @@ def load_candidate(run_dir: str | Path, analysis_dir: str | Path | None = None) 
             search = {k: data.get(k) for k in ("fitness_m", "seed", "optimiser", "start", "generation",
                                                "generation_found", "evaluations", "stop_reason", "settings",
                                                "workflow_seed") if k in data}
+            start_file = (data.get("provenance") or {}).get("start_genome")
+            if start_file:
+                search["start_genome"] = start_file
         if (Path(genome_file).parent / "history.csv").is_file():
             history = str(Path(genome_file).parent / "history.csv")
     robust = None if robustness is None else bool(robustness.get("passes"))
@@ -806,6 +809,17 @@ def gait_pattern_html(record: Mapping | None, analysis_dir: Path) -> str:
                       "published pattern (dashed) behind the model's mean ± SD across steady strides"))
 
 
+def _start_text(search: Mapping) -> str | None:
+    """A search's start and what it refined: "shaped from chimpanzee's gait" for a species' shipped
+    gait (``<species>/genomes/<file>``), else the start genome's path."""
+    start, genome = search.get("start"), search.get("start_genome")
+    if not genome:
+        return start
+    path = Path(genome)
+    where = f"{path.parent.parent.name}'s gait" if path.parent.name == "genomes" else str(path)
+    return f"{start} from {where}"
+
+
 def _candidates_html(candidates: Sequence[Mapping], selected: str | None) -> str:
     """The table of every candidate gait, the chosen one in bold."""
     rows = []
@@ -813,7 +827,7 @@ def _candidates_html(candidates: Sequence[Mapping], selected: str | None) -> str
         m = c.get("metrics") or {}
         s = c.get("search") or {}
         rows.append([_Raw(f"<b>{_e(c['name'])}</b>" if c["name"] == selected else _e(c["name"])),
-                     s.get("start"), s.get("optimiser"), s.get("seed"), _fmt(s.get("fitness_m"), 2),
+                     _start_text(s), s.get("optimiser"), s.get("seed"), _fmt(s.get("fitness_m"), 2),
                      _fmt(c.get("distance_m"), 2), c.get("stop_reason"), _fmt(c.get("energy_limit_J"), 0),
                      _verdict(c.get("robust")), m.get("gait_label"), _fmt(m.get("speed_m_per_s"), 2),
                      _fmt(m.get("cost_of_transport_J_per_m"), 0), _fmt(m.get("cost_of_transport_J_per_kg_m"), 2)])

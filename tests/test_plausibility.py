@@ -70,3 +70,37 @@ def test_a_heavy_shank_and_an_odd_inertia_name_their_row_and_column(tmp_path):
                             capture_output=True, text=True)
     assert result.returncode == 0 and "plausibility warnings above" in result.stdout
     assert "row right_shank, column mass_kg" in result.stderr
+
+
+# --- the nearest body (issue 23 item 2) -------------------------------------------------------
+
+def test_each_body_is_nearest_itself_and_the_fossil_human_nearest_the_human():
+    from pipeline.proportions import body_proportions, nearest_species, proportion_distance
+
+    folders = [ROOT / "morphologies" / name for name in SHIPPED]
+    human = body_proportions(load_morphology(ROOT / "morphologies" / "human"))
+    assert proportion_distance(human, human) == 0.0
+    doubled = {**human, "thigh_over_shank": 2 * human["thigh_over_shank"]}
+    halved = {**human, "thigh_over_shank": human["thigh_over_shank"] / 2}
+    assert proportion_distance(human, doubled) == pytest.approx(proportion_distance(human, halved))
+    assert nearest_species(ROOT / "morphologies" / "knm-wt-15000", folders)[0].name == "human"
+    assert nearest_species(ROOT / "morphologies" / "orangutan", folders)[0].name == "chimpanzee"
+
+
+def test_a_new_ape_starts_from_the_nearest_bodys_gait_in_the_default_workflow(tmp_path):
+    """Derived from the chimpanzee's tables at 45 kg, a body without a gait starts its search from
+    the chimpanzee's shipped gait under the default config, from the human's with transfer_from: human."""
+    from tests.test_workflow import snakemake
+    folder = tmp_path / "morphologies"
+    folder.mkdir()
+    for name in ("human", "chimpanzee"):
+        shutil.copytree(ROOT / "morphologies" / name, folder / name)
+    derive_morphology(folder / "chimpanzee", folder / "ape", body_mass_kg=45.0, thigh_m=0.24, shank_m=0.235,
+                      foot_m=0.17, species="Pan sp.", specimen="test")
+    for transfer, donor in (("nearest", "chimpanzee"), ("human", "human")):
+        result = snakemake("-n", "-p", "--configfile", "config/default.yaml", "--config", f"morphologies={folder}",
+                           f"results={tmp_path}/results", f"genomes={{'transfer_from': '{transfer}'}}",
+                           "species=[human,chimpanzee,ape]")
+        assert result.returncode == 0, result.stderr[-3000:] + result.stdout[-3000:]
+        searches = [line for line in result.stdout.splitlines() if "-m pipeline evolve" in line and "/ape/" in line]
+        assert searches and all(f"--genome {folder}/{donor}/genomes/best.json" in s for s in searches), searches

@@ -592,3 +592,12 @@ def test_speed_grid_shows_the_joint_angles_of_the_point_nearest_the_published_sp
     section = report.speed_grid_html(tmp_path / "points.csv", None)
     assert section.count("Joint angles beside") == 1 and "summary of the 1.4 m/s gait" in section
     assert "target 1.40 m/s" in section
+
+
+def test_a_candidates_start_names_the_species_whose_gait_it_refined():
+    """Issue 23 item 2: the report says where a search's start came from."""
+    from pipeline.report import _start_text
+    assert _start_text({"start": "shaped", "start_genome": "morphologies/chimpanzee/genomes/best.json"}) \
+        == "shaped from chimpanzee's gait"
+    assert _start_text({"start": "shaped", "start_genome": "results/x/best.json"}) == "shaped from results/x/best.json"
+    assert _start_text({"start": "random"}) == "random"

@@ -4,6 +4,7 @@
 # pure modules (settings, seeds, morphology tables, checkpoint names): building the job graph
 # loads neither numba nor Exudyn (tests/test_workflow.py checks).
 
+import functools
 import json
 import math
 import re
@@ -88,7 +89,7 @@ def _existing(path):
 
 HAND_CRAFTED = _existing(GENOMES["hand_crafted"])
 
-if TRANSFER_FROM is not None and not (MORPHOLOGIES / TRANSFER_FROM / "metadata.yaml").is_file():
+if TRANSFER_FROM not in (None, "nearest") and not (MORPHOLOGIES / TRANSFER_FROM / "metadata.yaml").is_file():
     raise WorkflowError(f"genomes: transfer_from: expected a species folder with metadata.yaml in {MORPHOLOGIES}, "
                         f"found none for {TRANSFER_FROM!r}")
 if SCALING != "none" and not ENCODING.startswith("servo_"):
@@ -104,14 +105,31 @@ def shipped_gait(species):
     return _existing(MORPHOLOGIES / species / GENOMES["shipped"])
 
 
+@functools.lru_cache(maxsize=None)
+def transfer_source(species):
+    """(species, why) whose shipped gait a species without its own starts from: ``genomes.transfer_from``,
+    or with ``nearest`` the species with a shipped gait nearest it in body proportions
+    (`pipeline.proportions.nearest_species`); (None, None) if none."""
+    if TRANSFER_FROM != "nearest":
+        ok = TRANSFER_FROM and TRANSFER_FROM != species and shipped_gait(TRANSFER_FROM)
+        return (TRANSFER_FROM, "genomes.transfer_from") if ok else (None, None)
+    from pipeline.proportions import nearest_species
+    walkers = [MORPHOLOGIES / s for s in SPECIES if s != species and shipped_gait(s)]
+    if not walkers:
+        return None, None
+    folder, distance = nearest_species(MORPHOLOGIES / species, walkers)
+    return folder.name, f"nearest in body proportions, log-ratio distance {distance:.3f}"
+
+
 def start_genome(species):
     """(genome file, where it comes from) that a species' shaped starts refine: its own
-    shipped gait, else the shipped gait of ``genomes.transfer_from`` (transferred; with
+    shipped gait, else the shipped gait of `transfer_source` (transferred; with
     ``search.scaling: body`` decoded in body units), else the hand-crafted genome
     (``shaped_from: hand_crafted`` puts that first); (None, None) if there is none."""
     own = shipped_gait(species)
-    source = shipped_gait(TRANSFER_FROM) if TRANSFER_FROM and TRANSFER_FROM != species else None
-    order = [(own, "shipped"), (source, f"transferred from {TRANSFER_FROM}"), (HAND_CRAFTED, "hand-crafted")]
+    donor, why = transfer_source(species) if own is None else (None, None)
+    source = shipped_gait(donor) if donor else None
+    order = [(own, "shipped"), (source, f"transferred from {donor} ({why})"), (HAND_CRAFTED, "hand-crafted")]
     if GENOMES["shaped_from"] == "hand_crafted":
         order = [order[2], order[0], order[1]]
     return next(((path, how) for path, how in order if path), (None, None))
@@ -131,6 +149,8 @@ def species_starts(species):
 
 for _species in SPECIES:
     species_starts(_species)  # warn once at parse time
+    if shipped_gait(_species) is None and transfer_source(_species)[0]:
+        logger.info(f"genomes: {_species} has no shipped gait; it starts from {start_genome(_species)[1]}")
 OPTIMISERS = list(SEARCH["optimisers"])
 TRIALS = list(range(1, SEARCH["trials"] + 1))
 

@@ -65,8 +65,10 @@ properties:
         default: human
         description: >
           The species folder (in `morphologies`) whose shipped gait starts the shaped searches of
-          a species without its own; null: no transfer (such a species starts from the
-          hand-crafted genome, or at random).
+          a species without its own; `nearest`: the species with a shipped gait nearest it in
+          body proportions (pipeline.proportions: leg length per cube root of mass, thigh over
+          shank, foot over leg, segment mass shares); null: no transfer (such a species starts
+          from the hand-crafted genome, or at random).
       shaped_from:
         type: string
         enum: [shipped, hand_crafted]
