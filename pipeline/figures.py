@@ -358,7 +358,9 @@ def plot_cost_vs_speed(predictions: Sequence[human_cost.CostPoint | GaitMetrics]
                        body_mass_kg: float = human_cost.REFERENCE_BODY_MASS_KG, labels: Sequence[str] | None = None,
                        speed_range_m_per_s: tuple[float, float] = (0.3, 2.4)) -> list[Path]:
     """Predicted cost against speed over the experimental human curve (Fig. 14), in J kg⁻¹ m⁻¹
-    with J m⁻¹ at ``body_mass_kg`` on the right. Sources are printed on the figure."""
+    with J m⁻¹ at ``body_mass_kg`` on the right; each prediction's legend entry gives its J m⁻¹
+    at its own body mass (a `GaitMetrics`' or a `CostPoint`'s ``body_mass_kg``, else
+    ``body_mass_kg``). Sources are printed on the figure."""
     fig = Figure(figsize=(7.5, 5.2), layout="constrained")
     ax = fig.add_subplot()
     v = np.linspace(*speed_range_m_per_s, 300)
@@ -382,16 +384,17 @@ def plot_cost_vs_speed(predictions: Sequence[human_cost.CostPoint | GaitMetrics]
     top = 8.0
     for i, pred in enumerate(predictions):
         if isinstance(pred, GaitMetrics):
-            speed, cost = pred.speed_m_per_s, pred.cost_of_transport_J_per_kg_m
+            speed, cost, own_mass = pred.speed_m_per_s, pred.cost_of_transport_J_per_kg_m, pred.body_mass_kg
             label = (labels[i] if labels else None) or f"this model: {pred.gait_label}"
         else:
-            speed, cost = pred.speed_m_per_s, pred.cost_J_per_kg_m
+            speed, cost, own_mass = pred.speed_m_per_s, pred.cost_J_per_kg_m, pred.body_mass_kg
             label = (labels[i] if labels else None) or pred.label
+        mass = own_mass or body_mass_kg  # each prediction's J/m at its own body's mass
         if np.isfinite(speed) and np.isfinite(cost):
             top = max(top, 1.1 * cost)
             speed_range_m_per_s = (min(speed_range_m_per_s[0], speed - 0.1), max(speed_range_m_per_s[1], speed + 0.1))
             ax.plot([speed], [cost], markers[i % len(markers)], ms=9, color=SIDE_COLOURS["right"] if i == 0 else None,
-                    label=f"{label} ({cost * body_mass_kg:.0f} J m⁻¹, gross muscle cost)")
+                    label=f"{label} ({cost * mass:.0f} J m⁻¹ at {mass:.1f} kg, gross muscle cost)")
     ax.set_xlim(*speed_range_m_per_s)
     ax.set_ylim(0, top)  # every prediction stays on the chart
     ax.set_xlabel("speed (m s⁻¹)")

@@ -36,6 +36,7 @@ class CostPoint:
     source: str
     basis: str = "gross"
     speed_sd_m_per_s: float | None = None
+    body_mass_kg: float | None = None   # whose cost it is (kg); the J/m a figure gives is at this mass
 
 
 def ralston_power_W_per_kg(speed_m_per_s):

@@ -613,11 +613,11 @@ def published_values(species: Mapping) -> dict:
 
 
 CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;
+body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1340px;margin:2em auto;padding:0 1em;
 color:#222;line-height:1.45}
 h1{font-size:1.6em;margin-bottom:.2em}h2{font-size:1.25em;margin-top:1.8em;border-bottom:1px solid #ddd}
 .wide{overflow-x:auto}table{border-collapse:collapse;margin:.6em 0;font-size:.92em}.wide table{font-size:.82em}th,td{border:1px solid #ccc;padding:.25em .55em;
-text-align:left;vertical-align:top}th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums}
+text-align:left;vertical-align:top;overflow-wrap:anywhere}th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums}
 .gate{border:3px solid;border-radius:6px;padding:.6em 1em;margin:1em 0}.gate.pass{border-color:#2a8a2a;
 background:#eef8ee}.gate.fail{border-color:#c0392b;background:#fdf0ee}.verdict{font-size:1.3em;font-weight:700}
 .pass .verdict,.ok{color:#2a8a2a}.fail .verdict,.bad{color:#c0392b}.warn{border-left:5px solid #c0392b;
@@ -1126,14 +1126,13 @@ def comparison_html(species: Sequence[Mapping], rows: Sequence[Mapping], gate: V
 
         points = [human_cost.CostPoint(f"{r['species']}{'' if r['robust'] else ' (no robust gait)'}",
                                        r["speed_m_per_s"], r["cost_of_transport_J_per_kg_m"], "this model",
-                                       basis=COST_BASIS)
+                                       basis=COST_BASIS, body_mass_kg=r["body_mass_kg"])
                   for r in rows if r["speed_m_per_s"] is not None and r["cost_of_transport_J_per_kg_m"] is not None]
         fig = figures.plot_cost_vs_speed(points, Path(tmp) / "cost_speed")[0]
         parts.append("<h2>Cost against speed</h2>" + _figure(fig, "Every species' prediction over the human data "
-                                                                  "(cf. Fig. 14). The right axis and the J/m in the legend "
-                                                                  "are at the human's 68.04 kg, not each species' "
-                                                                  "own mass: read J/(kg m) on the left, and the table "
-                                                                  "for each species' J/m"))
+                                                                  "(cf. Fig. 14). The J/m in the legend is each species' "
+                                                                  "at its own body mass; the right axis is at the "
+                                                                  "human's 68.04 kg"))
         parts.append(speed_grid)
         parts.append("<h2>Gaits</h2>")
         for s, jp in zip(species, json_paths):

@@ -112,3 +112,13 @@ def test_animation_pipes_raw_frames_to_ffmpeg_when_it_is_on_the_path(tmp_path, m
     paths = figures.animate(traj, tmp_path / "walk.gif", fps=10, size_px=(321, 181))
     assert [p.suffix for p in paths] == [".gif", ".mp4"]
     assert paths[1].stat().st_size == 11 * 320 * 180 * 3  # 11 frames, even size, rgb24
+
+
+def test_each_predictions_j_per_m_in_the_legend_is_at_its_own_body_mass(tmp_path):
+    """Issue 23 item 5: a 28.9 kg species at 2.75 J/kg/m costs 79 J/m, not 187 (its cost at 68 kg)."""
+    from pipeline import human_cost
+    small = human_cost.CostPoint("al288-1", 0.48, 2.75, "this model", basis="muscle-only gross", body_mass_kg=28.9)
+    unknown = human_cost.CostPoint("no mass given", 1.0, 3.0, "this model")
+    svg = figures.plot_cost_vs_speed([small, unknown], tmp_path / "fig")[1].read_text()
+    assert "79 J m⁻¹ at 28.9 kg" in svg and "187 J m" not in svg
+    assert f"{3.0 * human_cost.REFERENCE_BODY_MASS_KG:.0f} J m⁻¹ at {human_cost.REFERENCE_BODY_MASS_KG:.1f} kg" in svg
