@@ -441,8 +441,9 @@ class _GifStream:
         self.palette = _fixed_palette()
         self.started = False
 
-    def write(self, rgb: np.ndarray) -> None:
-        frame = Image.fromarray(rgb).quantize(palette=self.palette, dither=Image.Dither.NONE)
+    def write(self, rgb: Image.Image) -> None:
+        """Append one RGB frame."""
+        frame = rgb.quantize(palette=self.palette, dither=Image.Dither.NONE)
         if not self.started:
             header, _ = GifImagePlugin.getheader(frame, None, {"loop": 0, "duration": self.frame_ms})
             for chunk in header:
@@ -467,8 +468,9 @@ class _Mp4Stream:
              "-pix_fmt", "yuv420p", str(path)],
             stdin=subprocess.PIPE, stderr=subprocess.PIPE)
 
-    def write(self, rgb: np.ndarray) -> None:
-        self.proc.stdin.write(np.ascontiguousarray(rgb).tobytes())
+    def write(self, rgb: Image.Image) -> None:
+        """Append one RGB frame."""
+        self.proc.stdin.write(rgb.tobytes())
 
     def close(self) -> None:
         _, err = self.proc.communicate()
@@ -484,6 +486,33 @@ def _smoothed(t: np.ndarray, x: np.ndarray, window_s: float) -> np.ndarray:
     kernel = np.ones(n) / n
     padded = np.concatenate([np.full(n // 2, x[0]), x, np.full(n - 1 - n // 2, x[-1])])
     return np.convolve(padded, kernel, mode="valid")
+
+
+class _Track:
+    """The ground of an animation: a line, a mark every 0.5 m (longer at whole metres) as one
+    artist, and the metre numbers in view as a few reused texts below it."""
+
+    def __init__(self, ax, x_min: float, x_max: float, view_width_m: float):
+        self.ax, self.view_width_m = ax, view_width_m
+        ax.axhline(0, color="#8c6d46", lw=2)
+        marks = np.arange(math.floor(x_min), math.ceil(x_max) + 1, 0.5)
+        xs = np.repeat(marks, 3)
+        ys = np.column_stack([np.zeros_like(marks), np.where(marks % 1, -0.05, -0.1), np.full_like(marks, np.nan)])
+        ax.plot(xs, ys.ravel(), color="#8c6d46", lw=1)
+        self.labels = [ax.text(0, -0.12, "", fontsize=8, ha="center", va="top", clip_on=False)
+                       for _ in range(int(view_width_m) + 2)]
+
+    def centre_on(self, centre: float) -> None:
+        """Move the view to ``centre`` (m) and number the whole metres in it."""
+        lo, hi = centre - self.view_width_m / 2, centre + self.view_width_m / 2
+        self.ax.set_xlim(lo, hi)
+        metres = iter(range(math.ceil(lo), math.floor(hi) + 1))
+        for label in self.labels:
+            m = next(metres, None)
+            label.set_visible(m is not None)
+            if m is not None:
+                label.set_position((m, -0.12))
+                label.set_text(f"{m}")
 
 
 def animate(traj: pd.DataFrame, path: str | Path, fps: float = 25.0, *, speed: float = 1.0,
@@ -504,20 +533,14 @@ def animate(traj: pd.DataFrame, path: str | Path, fps: float = 25.0, *, speed: f
     canvas = FigureCanvasAgg(fig)
     ax = fig.add_axes((0.02, 0.08, 0.96, 0.84))
     ax.set_aspect("equal")
-    ax.set_yticks([])
-    ax.tick_params(axis="x", labelsize=8)
-    for spine in ("left", "right", "top"):
-        ax.spines[spine].set_visible(False)
+    ax.set_axis_off()  # the track's marks and metre labels are drawn as artists (`_Track`): cheaper per frame
     if view_height_m is None:  # tallest pose + margin
         view_height_m = float(np.clip(np.max(_column(traj, "head_y_m")) + 0.45, 1.0, 4.0))
     view_width_m = view_height_m * (width * 0.96) / (height * 0.84)
     ax.set_ylim(-0.15, view_height_m - 0.15)
     x_min = float(np.min(_column(traj, "hat_x_m"))) - view_width_m
     x_max = float(np.max(_column(traj, "hat_x_m"))) + view_width_m
-    ax.axhline(0, color="#8c6d46", lw=2)
-    for xm in np.arange(math.floor(x_min), math.ceil(x_max) + 1, 0.5):
-        ax.plot([xm, xm], [0, -0.05 if xm % 1 else -0.1], color="#8c6d46", lw=1)
-    ax.set_xticks(np.arange(math.floor(x_min), math.ceil(x_max) + 1, 1.0))
+    track = _Track(ax, x_min, x_max, view_width_m)
     poses = _Poses(traj)
     artists = _draw_pose(ax, poses.at(frame_times[0]), lw=3)
     threshold = 0.01 * (body_mass_kg or human_cost.REFERENCE_BODY_MASS_KG) * GRAVITY_M_PER_S2
@@ -546,12 +569,11 @@ def animate(traj: pd.DataFrame, path: str | Path, fps: float = 25.0, *, speed: f
                 side, point = c.split("_")
                 xy = pose[side][3 if point == "heel" else 4]
                 dot.set_data([xy[0]], [xy[1]] if loaded else [np.nan])
-            centre = float(np.interp(ti, t, camera))
-            ax.set_xlim(centre - view_width_m / 2, centre + view_width_m / 2)
+            track.centre_on(float(np.interp(ti, t, camera)))
             hip = pose["trunk"][1, 0]
             stamp.set_text(f"t = {ti:6.2f} s   x = {hip - x0:6.2f} m")
             canvas.draw()
-            rgb = np.asarray(canvas.buffer_rgba())[:, :, :3]
+            rgb = Image.frombuffer("RGBA", (width, height), canvas.buffer_rgba()).convert("RGB")
             for w in writers:
                 w.write(rgb)
     finally:

@@ -122,3 +122,15 @@ def test_each_predictions_j_per_m_in_the_legend_is_at_its_own_body_mass(tmp_path
     svg = figures.plot_cost_vs_speed([small, unknown], tmp_path / "fig")[1].read_text()
     assert "79 J m⁻¹ at 28.9 kg" in svg and "187 J m" not in svg
     assert f"{3.0 * human_cost.REFERENCE_BODY_MASS_KG:.0f} J m⁻¹ at {human_cost.REFERENCE_BODY_MASS_KG:.1f} kg" in svg
+
+
+def test_the_animation_track_numbers_the_whole_metres_in_view_and_no_others():
+    from matplotlib.figure import Figure
+    ax = Figure().add_subplot()
+    track = figures._Track(ax, -5.0, 40.0, view_width_m=4.4)
+    for centre, expected in ((8.3, ["7", "8", "9", "10"]), (0.0, ["-2", "-1", "0", "1", "2"])):
+        track.centre_on(centre)
+        shown = [label.get_text() for label in track.labels if label.get_visible()]
+        assert shown == expected
+        assert ax.get_xlim() == pytest.approx((centre - 2.2, centre + 2.2))
+        assert all(label.get_position()[0] == int(label.get_text()) for label in track.labels if label.get_visible())
