@@ -54,6 +54,19 @@ gaits failing the same conditions the nearer ones rank higher, which a pass/fail
 show CMA-ES); a run infeasible at the reference gets V + W (its other conditions
 unrun, counted as failed). Every walking-test failure thus ranks above every run that misses
 the speed or falls, and below every gait that passes.
+
+**A kinematic term** (``kinematic_weight`` > 0, off by default; issue 22's diagnosis of the
+human's long-stride gait). A feasible gait's score is then
+
+    score = 2 + 1 / (1 + C + w · R)
+
+with R the mean over hip, knee and ankle of the right leg's RMS difference (degrees) from a
+published joint-angle pattern (``kinematic_pattern``, default Winter's, `pipeline.gait_pattern`)
+over the steady strides from ``window_start_s`` (`pipeline.strides.joint_pattern`; R = 90° with
+no whole stride), w in J kg⁻¹ m⁻¹ per degree. It is a *start-finding* device (a tracking term, as
+predictive simulations start from tracking solutions), never a result: a gait searched with it
+is judged, and shipped, only after a search without it, and the verdict's cost stays C. The
+reference run is then recorded (`Simulator.run(record=True)`), which costs more per run.
 """
 from __future__ import annotations
 
@@ -120,10 +133,34 @@ def start_up_survived(evaluation, window_start_s: float) -> float:
     return min(1.0, max(0.0, evaluation.simulated_time_s / window_start_s))
 
 
+NO_STRIDE_RMS_DEG = 90.0  # R of a run with no whole stride after the window's start
+
+
+def with_kinematic_term(verdict: CostAtSpeed, rms_deg: float, weight: float) -> CostAtSpeed:
+    """``verdict`` with the kinematic term (module docstring): a feasible one's score becomes
+    2 + 1 / (1 + C + weight × rms_deg); an infeasible one is returned as it is."""
+    if not verdict.feasible or weight <= 0:
+        return verdict
+    return replace(verdict, distance_m=2.0 + 1.0 / (1.0 + verdict.cost_J_per_kg_m + weight * rms_deg),
+                   kinematic_rms_deg=float(rms_deg))
+
+
+def pattern_rms_deg(simulator, samples: dict, body_mass_kg: float, start_s: float, pattern) -> float:
+    """R: the mean of the right leg's hip, knee and ankle RMS difference (deg) from ``pattern`` over
+    the recorded run's steady strides from ``start_s``; `NO_STRIDE_RMS_DEG` without a whole stride."""
+    from pipeline.strides import joint_pattern
+
+    _, comparison, _ = joint_pattern(simulator.trajectory_table(samples), body_mass_kg, "right", start_s, pattern)
+    if comparison is None:
+        return NO_STRIDE_RMS_DEG
+    return float(np.mean([comparison.rms_deg[joint] for joint in ("hip", "knee", "ankle")]))
+
+
 def make_cost_at_speed_fitness(morphology_dir: str, target_speed_m_per_s: float, settings: dict | None = None,
                                window_start_s: float = DEFAULT_WINDOW_START_S,
                                speed_tolerance: float = DEFAULT_SPEED_TOLERANCE, walking_test: bool = False,
-                               start_up_grade: bool = False, walking_test_grade: bool = False):
+                               start_up_grade: bool = False, walking_test_grade: bool = False,
+                               kinematic_weight: float = 0.0, kinematic_pattern: str | None = None):
     """Factory for ``python -m pipeline evolve --factory pipeline.cost_at_speed:make_cost_at_speed_fitness``
     (``factory_kwargs``: ``target_speed_m_per_s``, optionally ``window_start_s``, ``speed_tolerance``,
     ``walking_test``, ``start_up_grade``): builds the model(s) once, returns ``(genome, controller=None) -> CostAtSpeed``
@@ -132,7 +169,9 @@ def make_cost_at_speed_fitness(morphology_dir: str, target_speed_m_per_s: float,
     ``start_up_grade``: runs that end before the window rank by how long they stood (off by
     default: the objective of the settings files written before it, which record no such key).
     ``walking_test_grade``: every walking-test condition run, a failed one credited by how far it got
-    (`condition_credit`; off by default, as ``start_up_grade``)."""
+    (`condition_credit`; off by default, as ``start_up_grade``). ``kinematic_weight`` (J kg⁻¹ m⁻¹
+    per degree) and ``kinematic_pattern`` (a gait-pattern CSV; default Winter's): the module
+    docstring's kinematic term, off at 0."""
     from pipeline.morphology import load_morphology
     from pipeline.robustness import conditions
     from pipeline.simulate import SimulationSettings, Simulator
@@ -144,18 +183,28 @@ def make_cost_at_speed_fitness(morphology_dir: str, target_speed_m_per_s: float,
     for _, simulator in simulators:
         simulator.run(np.zeros(35))  # warm up (compiles and caches the solver path)
     mass = morphology.total_mass_kg * sim_settings.model.mass_scale
+    if kinematic_weight < 0:
+        raise ValueError(f"kinematic_weight: expected a number >= 0 (J/kg/m per degree), found {kinematic_weight!r}")
+    pattern = None
+    if kinematic_weight > 0:
+        from pipeline.gait_pattern import DEFAULT_GAIT_PATTERN, load_gait_pattern
+        pattern = load_gait_pattern(kinematic_pattern or DEFAULT_GAIT_PATTERN)
 
     def fitness(genome, controller=None) -> CostAtSpeed:
         label, reference = simulators[0]
-        evaluation = reference.run(genome, window_start_s=window_start_s, controller=controller)
+        run = reference.run(genome, record=pattern is not None, window_start_s=window_start_s, controller=controller)
+        evaluation, samples = run if pattern is not None else (run, None)
         verdict = cost_at_speed(window_from_evaluation(evaluation), target_speed_m_per_s, mass,
                                 evaluation.reached_energy_limit, speed_tolerance,
                                 start_up_survived(evaluation, window_start_s) if start_up_grade else 1.0)
-        if not walking_test:
+        if walking_test:
+            verdict = with_walking_test(verdict, *_walking_test_passed(simulators, label, evaluation, genome,
+                                                                      controller, run_rest=verdict.feasible,
+                                                                      graded=walking_test_grade))
+        if pattern is None or not verdict.feasible:
             return verdict
-        return with_walking_test(verdict, *_walking_test_passed(simulators, label, evaluation, genome, controller,
-                                                               run_rest=verdict.feasible,
-                                                               graded=walking_test_grade))
+        return with_kinematic_term(verdict, pattern_rms_deg(reference, samples, mass, window_start_s, pattern),
+                                   kinematic_weight)
 
     return fitness
 

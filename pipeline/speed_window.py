@@ -51,6 +51,7 @@ class CostAtSpeed:
     cost_basis: str = MUSCLE_ONLY_GROSS
     walking_test_passed: int | None = None  # conditions passed (of walking_test_run), None if not asked
     walking_test_run: int | None = None
+    kinematic_rms_deg: float | None = None  # with the search's kinematic term only (pipeline.cost_at_speed)
 
     def to_dict(self) -> dict:
         return asdict(self)

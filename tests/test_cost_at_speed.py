@@ -203,3 +203,40 @@ def test_the_shipped_human_gait_at_1_3_m_per_s_holds_its_speed_and_walks():
     assert scored.feasible and (scored.walking_test_passed, scored.walking_test_run) == (4, 4)
     assert 1.2 <= scored.speed_m_per_s <= 1.4 and abs(scored.speed_error) <= 0.05
     assert 2.0 < scored.cost_J_per_kg_m < 10.0  # muscle-only gross; the value itself is reported, not pinned
+
+
+def test_the_kinematic_term_lowers_a_feasible_score_by_the_pattern_distance_only():
+    """The start-finding kinematic term (module docstring): score 2 + 1/(1 + C + w R) when feasible,
+    the cost left as it is; an infeasible verdict untouched."""
+    window = synthetic_window(speed=1.0, power=200.0)
+    feasible = cas.cost_at_speed(window, 1.0, MASS, reached_energy_limit=True)
+    judged = cas.with_kinematic_term(feasible, 12.0, 0.1)
+    assert judged.distance_m == pytest.approx(2 + 1 / (1 + 200 / 68.04 + 1.2))
+    assert judged.cost_J_per_kg_m == feasible.cost_J_per_kg_m and judged.kinematic_rms_deg == 12.0
+    assert 2 < judged.distance_m < feasible.distance_m
+    fell = cas.cost_at_speed(window, 1.0, MASS, reached_energy_limit=False)
+    assert cas.with_kinematic_term(fell, 12.0, 0.1) == fell
+    assert cas.with_kinematic_term(feasible, 12.0, 0.0) == feasible
+
+
+def test_the_kinematic_term_measures_the_shipped_gait_as_the_human_speeds_judge_does():
+    """On the shipped 1.3 m/s reflex gait R is the mean of the hip, knee and ankle RMS that
+    `human-speeds` reported for its replay (reports/human_muscle_tendon/human_speeds.csv)."""
+    import csv
+
+    from pipeline.controller import load_genome
+    from pipeline.simulate import genome_settings
+
+    shipped = HUMAN / "genomes" / "speed_1.3.json"
+    row = next(r for r in csv.DictReader(open(HUMAN.parents[1] / "reports" / "human_muscle_tendon" / "human_speeds.csv"))
+               if float(r["target_speed_m_per_s"]) == 1.3)
+    reported = np.mean([float(row[f"rms_{joint}_deg"]) for joint in ("hip", "knee", "ankle")])
+    settings = genome_settings(shipped)
+    plain = cas.make_cost_at_speed_fitness(str(HUMAN), 1.3, settings, window_start_s=3.0)(load_genome(shipped))
+    judged = cas.make_cost_at_speed_fitness(str(HUMAN), 1.3, settings, window_start_s=3.0,
+                                            kinematic_weight=0.1)(load_genome(shipped))
+    assert plain.feasible and judged.kinematic_rms_deg == pytest.approx(reported, abs=0.01)
+    assert judged.cost_J_per_kg_m == plain.cost_J_per_kg_m
+    assert judged.distance_m == pytest.approx(2 + 1 / (1 + plain.cost_J_per_kg_m + 0.1 * reported), abs=1e-4)
+    with pytest.raises(ValueError, match="kinematic_weight"):
+        cas.make_cost_at_speed_fitness(str(HUMAN), 1.3, settings, kinematic_weight=-1.0)
