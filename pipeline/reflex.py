@@ -10,7 +10,11 @@ speeds in √(g L) — and packs them into the compiled law's gain array (`GAINS
 - `GaitStateMachine` (SCONE's GaitStateController): a leg is in stance while its load exceeds
   a threshold (body weights); early stance → late stance once its foot is behind the hip;
   liftoff (GH's double support: this leg trailing, the other loaded); swing when unloaded;
-  landing once the swinging foot is ahead of the hip.
+  landing once the swinging foot is ahead of the hip. GH2010's swing has no landing law, so a
+  landing leg goes on with the swing laws: the phase is recorded (``<side>_phase``) but
+  ``states.landing`` changes no excitation (found in session 13: the searches drove it to its
+  bound, 0.48 of 0.5, as a free parameter drifts; kept, its declaration unchanged, so that every
+  gait file decodes and every search checkpoint resumes).
 - `AnkleReflexes`: S_SOL = S0 + G_SOL F_SOL; S_GAS = S0 + G_GAS F_GAS; S_TA = S0 +
   G_TA [l_TA − l_off]₊ (− G_SOLTA F_SOL in stance).
 - `KneeReflex`: S_VAS = S0_VAS + G_VAS F_VAS − k_φ [knee over-extension]₊ in stance.
