@@ -3,11 +3,12 @@
 # with the right leg's mean hip/knee/ankle RMS from Winter's pattern added to the cost,
 # 0.1 J/kg/m per degree (the shipped 1.3 m/s gait: R 15.8 deg against C 2.95). Never a result: its
 # best is searched again without the term (the graded config) before it is judged or shipped.
-# sigma0 0.02: the gait has far to go (the shipped human's stride frequency 0.77 Hz, Winter's 1.03).
+# Stage c of bench/kinematic_start.sh (from stage a's best, without the walking test). sigma0 0.01:
+# at 0.02, from the shipped-like gait, most offspring fell and the best moved 0.01 % in 14 generations.
 encoding: reflex
 optimiser: cmaes
 population: 16
-cmaes: {sigma0: 0.02}
+cmaes: {sigma0: 0.01}
 factory: pipeline.cost_at_speed:make_cost_at_speed_fitness
 factory_kwargs: {target_speed_m_per_s: 1.3, window_start_s: 3.0, speed_tolerance: 0.05, walking_test: true, walking_test_grade: true,
                  start_up_grade: true, kinematic_weight: 0.1}
