@@ -10,7 +10,7 @@
 #      (config/search/human_reflex_floor_muscle_mass_cost_at_speed_graded.yaml)
 # c and d add 15 generations at a time until their best passes (bench/lib/evolve_until_passes.sh).
 #   bash bench/kinematic_start.sh [GENERATIONS_A] [GENERATIONS_C] [GENERATIONS_D]
-# START (default morphologies/human/genomes/floor_0.001_muscle_force/speed_1.3.json), SPEED (default 1.3),
+# START (default morphologies/human/genomes/floor_0.001_muscle_force/session12/speed_1.3.json, the gait session 13 started from), SPEED (default 1.3),
 # SEED (default 41; stage k uses SEED + k), OUT (default results/search/kinematic) override. Resumable:
 # each stage is an evolve run with its checkpoint. The result: $OUT/d/best.json.
 set -euo pipefail
@@ -29,7 +29,7 @@ at_speed() {  # at_speed CONFIG OUT.yaml: the config at $speed
 at_speed config/search/human_reflex_kinematic_start_no_walking_test.yaml "$root/a.yaml"
 at_speed config/search/human_reflex_kinematic_start.yaml "$root/c.yaml"
 at_speed config/search/human_reflex_floor_muscle_mass_cost_at_speed_graded.yaml "$root/d.yaml"
-prev=${START:-morphologies/human/genomes/floor_0.001_muscle_force/speed_1.3.json}
+prev=${START:-morphologies/human/genomes/floor_0.001_muscle_force/session12/speed_1.3.json}
 .venv/bin/python -m pipeline evolve morphologies/human --config "$root/a.yaml" --genome "$prev" \
     --seed "$seed" --generations "$gens_a" --workers 1 --out "$root/a" --quiet
 evolve_until_passes "stage c" "$root/c.yaml" "$root/a/best.json" $((seed + 2)) "$gens_c" 1 "$root/c" || exit 1
