@@ -189,20 +189,24 @@ def test_with_the_start_up_grade_a_fall_before_the_window_scores_by_the_time_it_
 
 
 def test_the_shipped_human_gait_at_1_3_m_per_s_holds_its_speed_and_walks():
-    """``morphologies/human/genomes/walk_1.3.json`` (issue 15: a human gait at 1.2-1.4 m/s) replays
-    with the settings it records (6000 J): over the window from 3 s its mean speed is within 5 % of
-    1.3 m/s, and it passes the walking test inside the objective (four conditions)."""
+    """``morphologies/human/genomes/walk_1.3.json`` (issue 15: a human gait at 1.2-1.4 m/s; since
+    session 13 the muscle-tendon model's, issue 22) and the rigid model's that it was
+    (``walk_1.3_rigid_2003.json``) replay with the settings they record (6000 J): over the window
+    from 3 s the mean speed is within 5 % of 1.3 m/s, and each passes the walking test inside the
+    objective (four conditions)."""
     from pipeline.controller import load_genome
     from pipeline.simulate import genome_settings
 
-    shipped = HUMAN / "genomes" / "walk_1.3.json"
-    settings = genome_settings(shipped)
-    assert settings["energy_limit_J_per_kg"] == pytest.approx(88.18)
-    scored = cas.make_cost_at_speed_fitness(str(HUMAN), 1.3, settings, window_start_s=3.0,
-                                            walking_test=True)(load_genome(shipped))
-    assert scored.feasible and (scored.walking_test_passed, scored.walking_test_run) == (4, 4)
-    assert 1.2 <= scored.speed_m_per_s <= 1.4 and abs(scored.speed_error) <= 0.05
-    assert 2.0 < scored.cost_J_per_kg_m < 10.0  # muscle-only gross; the value itself is reported, not pinned
+    for name, model in (("walk_1.3.json", "muscle_tendon"), ("walk_1.3_rigid_2003.json", "rigid_2003")):
+        shipped = HUMAN / "genomes" / name
+        settings = genome_settings(shipped)
+        assert settings["energy_limit_J_per_kg"] == pytest.approx(88.18)
+        assert settings.get("model", {}).get("muscle_model", "rigid_2003") == model
+        scored = cas.make_cost_at_speed_fitness(str(HUMAN), 1.3, settings, window_start_s=3.0,
+                                                walking_test=True)(load_genome(shipped))
+        assert scored.feasible and (scored.walking_test_passed, scored.walking_test_run) == (4, 4)
+        assert 1.2 <= scored.speed_m_per_s <= 1.4 and abs(scored.speed_error) <= 0.05
+        assert 2.0 < scored.cost_J_per_kg_m < 10.0  # muscle-only gross; the value itself is reported, not pinned
 
 
 def test_the_kinematic_term_lowers_a_feasible_score_by_the_pattern_distance_only():

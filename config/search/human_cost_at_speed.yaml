@@ -4,7 +4,7 @@
 # cheaper is better), over the servo heel-toe recipe in body units, CMA-ES, on the speed grid's
 # budget (88.18 J/kg: 6000 J). Give --genome (the start), --seed, --generations, --out; the
 # target speed is factory_kwargs.target_speed_m_per_s (here 1.3 m/s). The shipped
-# morphologies/human/genomes/walk_1.3.json came from this file (see its provenance).
+# morphologies/human/genomes/walk_1.3_rigid_2003.json (walk_1.3.json until session 13) came from this file (see its provenance).
 encoding: servo_heel_toe
 scaling: body
 optimiser: cmaes
