@@ -43,8 +43,8 @@ from pipeline import gait_pattern as gp
 from pipeline.constants import GRAVITY_M_PER_S2
 from pipeline.figures import SIDE_COLOURS, WINDOW_COLOUR, _save as save_figure
 from pipeline.files import atomic_write_json
-from pipeline.strides import (MIN_UNLOADED_S, STEADY_START_S, THRESHOLD_BODY_WEIGHT, Strides,  # noqa: F401
-                              _crossing, _run, foot_forces, heel_strikes, joint_pattern, load_run)
+from pipeline.strides import (STEADY_START_S, Strides, _run, foot_forces, heel_strikes,  # noqa: F401
+                              joint_pattern, load_run)
 from pipeline.trajectory import MUSCLES, SIDES, flexion_column
 
 PERCENT = np.linspace(0.0, 100.0, 101)

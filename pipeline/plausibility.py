@@ -7,7 +7,8 @@ hominoid bodies (human, chimpanzee, orang-utan, A.L. 288-1, KNM-WT 15000; measur
 tables, 2026-12-20), not a value that is merely unusual. The spans and bounds:
 
 - **leg length per cube root of body mass**, L / M^(1/3) (m kg^-1/3; L = hip to knee + knee to
-  ankle + ankle height, as the Froude number uses): shipped 0.133 (orang-utan) to 0.229
+  ankle + ankle height, as the Froude number uses; it and thigh ÷ shank are
+  `pipeline.proportions.body_proportions`', the shape the nearest-species rule compares): shipped 0.133 (orang-utan) to 0.229
   (KNM-WT 15000); bounds 0.09–0.33. Geometric similarity makes it constant across sizes.
 - **thigh ÷ shank** (hip to knee over knee to ankle): shipped 0.86–1.02 (the crural index of
   living and fossil hominoids, 100 × tibia ÷ femur, is about 80–115); bounds 0.6–1.7.
@@ -23,8 +24,8 @@ from __future__ import annotations
 
 import math
 
-from pipeline.gait import leg_length_from_morphology
 from pipeline.morphology import Morphology
+from pipeline.proportions import body_proportions
 
 LEG_LENGTH_PER_CUBE_ROOT_MASS = (0.09, 0.33)     # m kg^-1/3
 THIGH_OVER_SHANK = (0.6, 1.7)
@@ -44,18 +45,19 @@ def _kind(name: str) -> str:
 
 def _leg_warnings(morphology: Morphology, where: str) -> list[str]:
     out = []
+    shape = body_proportions(morphology)
     mass = morphology.total_mass_kg
-    leg = leg_length_from_morphology(morphology)
-    ratio = leg / mass ** (1 / 3)
+    ratio = shape["leg_length_per_cube_root_mass"]
+    leg = ratio * mass ** (1 / 3)
     if _outside(ratio, LEG_LENGTH_PER_CUBE_ROOT_MASS):
         low, high = LEG_LENGTH_PER_CUBE_ROOT_MASS
         out.append(f"{where}: leg length {leg:.3f} m for {mass:.1f} kg is {ratio:.3f} m kg^-1/3 (leg length / "
                    f"body mass^(1/3)); hominoids lie near 0.13-0.23, plausible {low}-{high}: check the joints' "
                    f"positions (joints.csv) and the segment masses (segments.csv)")
-    thigh = morphology.joint("right_knee").position_m[0]
-    shank = morphology.joint("right_ankle").position_m[0]
-    if shank > 0 and _outside(thigh / shank, THIGH_OVER_SHANK):
+    if _outside(shape["thigh_over_shank"], THIGH_OVER_SHANK):
         low, high = THIGH_OVER_SHANK
+        thigh = morphology.joint("right_knee").position_m[0]
+        shank = morphology.joint("right_ankle").position_m[0]
         out.append(f"{where}: thigh {thigh:.3f} m over shank {shank:.3f} m is {thigh / shank:.2f}; hominoids lie "
                    f"near 0.86-1.02, plausible {low}-{high}: check joints.csv's right_knee and right_ankle rows")
     return out

@@ -27,11 +27,14 @@ def body_proportions(morphology: Morphology) -> dict[str, float]:
     mass = morphology.total_mass_kg
     leg = leg_length_from_morphology(morphology)
     segments = {s.name: s for s in morphology.segments}
+    # each segment found by the joint it hangs from (the tables require the joints, not the segments' names)
+    parts = {"hat": morphology.root, **{kind: segments[morphology.joint(f"right_{joint}").child]
+                                        for kind, joint in (("thigh", "hip"), ("shank", "knee"), ("foot", "ankle"))}}
     out = {"leg_length_per_cube_root_mass": leg / mass ** (1 / 3),
            "thigh_over_shank": morphology.joint("right_knee").position_m[0] / morphology.joint("right_ankle").position_m[0],
-           "foot_over_leg": segments["right_foot"].length_m / leg}
-    for name in ("hat", "right_thigh", "right_shank", "right_foot"):
-        out[f"{name.removeprefix('right_')}_mass_fraction"] = segments[name].mass_kg / mass
+           "foot_over_leg": parts["foot"].length_m / leg}
+    for kind, segment in parts.items():
+        out[f"{kind}_mass_fraction"] = segment.mass_kg / mass
     return out
 
 
